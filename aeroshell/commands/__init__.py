@@ -1,0 +1,1 @@
+"""Sub-commands of the ``aeroshell`` CLI (one module each)."""

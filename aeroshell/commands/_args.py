@@ -1,0 +1,62 @@
+"""Parsers for command-line values shared by the sub-commands."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+
+from geometry import validate
+
+
+def floats(text: str, name: str) -> np.ndarray:
+    """Parse ``"a:b:step"`` (inclusive range) or ``"a,b,c"`` or ``"a"`` into floats.
+
+    Raises ``ValueError`` naming ``name`` on a non-numeric value or an empty range.
+    """
+    text = str(text).strip()
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) not in (2, 3):
+            raise ValueError(f"{name} must be START:STOP[:STEP], got {text!r}")
+        start = validate.number(f"{name} start", _num(parts[0], name))
+        stop = validate.number(f"{name} stop", _num(parts[1], name))
+        step = validate.number(f"{name} step", _num(parts[2], name)) if len(parts) == 3 else 1.0
+        if step <= 0:
+            raise ValueError(f"{name} step must be > 0, got {step:g}")
+        if stop < start:
+            raise ValueError(f"{name} range {text!r} is empty: STOP must be >= START")
+        n = int(np.floor((stop - start) / step + 1e-9)) + 1
+        return start + step * np.arange(n)
+    values = [_num(p, name) for p in text.split(",") if p.strip() != ""]
+    return validate.finite_array(name, values)
+
+
+def _num(s: str, name: str) -> float:
+    try:
+        return float(s)
+    except ValueError:
+        raise ValueError(f"{name} must be numeric, got {s!r}") from None
+
+
+def vector3(text: str, name: str) -> np.ndarray:
+    """Parse ``"x,y,z"`` (metres) into a 3-vector."""
+    v = floats(text, name)
+    if v.size != 3:
+        raise ValueError(f"{name} must be three numbers x,y,z, got {text!r}")
+    return v
+
+
+def print_json(obj: object) -> None:
+    """Print one JSON object on stdout."""
+    json.dump(obj, sys.stdout, indent=None, default=_default)
+    sys.stdout.write("\n")
+
+
+def _default(o: object):
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, np.generic):
+        return o.item()
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
