@@ -1,0 +1,282 @@
+"""Freestream and gas: the Rayleigh pitot ``Cp_max``, flow directions, pressure-model tables.
+
+Conventions (README, binding): angles are radians here; the unit vector of the air velocity
+relative to the body is ``v = (cos a cos b, -sin b, sin a cos b)``; ``alpha`` is positive nose-up
+(freestream from below), ``beta`` positive with the freestream from the vehicle's right.
+
+Gas default
+-----------
+:class:`Gas` defaults to ``gamma = 1.29``: the ratio of specific heats of CO2 at Mars freestream
+temperatures (150-250 K, calorically perfect, frozen). It gives ``Cp_max(M=inf) = 1.877``. An
+effective shock-layer value (``gamma ~ 1.1-1.2`` for the dissociating CO2 of a fast entry, giving
+``Cp_max ~ 1.91-1.95``) can be chosen per run (``--gamma`` on the CLI). Modified-Newtonian force
+ratios such as L/D do not depend on ``gamma`` at all.
+
+Validity
+--------
+All models here are hypersonic local-inclination methods. :data:`MACH_WARN` (= 5) is the
+documented threshold: a Mach number below it raises :class:`HypersonicWarning`; a Mach number
+below 1 is an error (the Rayleigh pitot relation needs a normal shock).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from geometry import validate
+
+#: Below this freestream Mach number the hypersonic models warn (:class:`HypersonicWarning`).
+MACH_WARN = 5.0
+#: Below this Mach number the models refuse to run (``ValueError``).
+MACH_MIN = 1.0
+
+#: Pressure models understood by :func:`model_code` (names used by the CLI and the tables).
+MODELS = ("newtonian", "modified-newtonian", "tangent-wedge")
+
+#: Integer codes passed to the numba kernels.
+MODEL_NEWTONIAN = 0
+MODEL_MODIFIED = 1
+MODEL_TANGENT_WEDGE = 2
+
+#: Number of points of the Cp(n.v) lookup tables of the tangent-wedge model.
+TABLE_POINTS = 4097
+
+
+class HypersonicWarning(UserWarning):
+    """A Newtonian-family model was asked for a Mach number below :data:`MACH_WARN`."""
+
+
+@dataclass(frozen=True)
+class Gas:
+    """A calorically perfect gas.
+
+    Parameters
+    ----------
+    name
+        A label stored in the table metadata.
+    gamma
+        Ratio of specific heats (-), in (1, 5/3]. Default 1.29 (cold CO2, see module notes).
+    """
+
+    name: str = "mars-co2"
+    gamma: float = 1.29
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name.strip():
+            raise ValueError(f"gas name must be a non-empty string, got {self.name!r}")
+        g = validate.in_range("gamma", self.gamma, 1.0, 5.0 / 3.0, low_open=True)
+        object.__setattr__(self, "gamma", g)
+
+
+def check_mach(mach: float, name: str = "mach", warn: bool = True) -> float:
+    """Validate a freestream Mach number (``np.inf`` allowed).
+
+    Raises ``ValueError`` for NaN or values below :data:`MACH_MIN`; warns
+    (:class:`HypersonicWarning`) below :data:`MACH_WARN`.
+    """
+    try:
+        m = float(mach)
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"{name} must be a number >= {MACH_MIN:g} (or inf), got {mach!r}"
+        ) from None
+    if math.isnan(m) or m < MACH_MIN:
+        raise ValueError(
+            f"{name} must be >= {MACH_MIN:g} (or inf) for these hypersonic models, got {m:g}"
+        )
+    if warn and m < MACH_WARN:
+        warnings.warn(
+            f"{name} = {m:g} is below {MACH_WARN:g}: Newtonian/local-inclination aerodynamics "
+            "is hypersonic theory and loses accuracy here",
+            HypersonicWarning,
+            stacklevel=3,
+        )
+    return m
+
+
+def model_code(model: str) -> int:
+    """Kernel code of a pressure model name (``ValueError`` listing the valid names)."""
+    validate.choice("model", model, MODELS)
+    return MODELS.index(model)
+
+
+def cp_max(mach: float, gamma: float) -> float:
+    """Stagnation pressure coefficient behind a normal shock (Rayleigh pitot formula).
+
+    Parameters
+    ----------
+    mach
+        Freestream Mach number (-), >= 1; ``np.inf`` gives the hypersonic limit
+        ``[(g+1)^2/(4g)]^(g/(g-1)) * 4/(g+1)``.
+    gamma
+        Ratio of specific heats (-).
+
+    Returns
+    -------
+    float
+        ``Cp_max = (p02/p_inf - 1) / (gamma M^2 / 2)`` (-); 1.839 for air at M = inf.
+    """
+    g = validate.in_range("gamma", gamma, 1.0, 5.0 / 3.0, low_open=True)
+    m = check_mach(mach, warn=False)
+    if math.isinf(m):
+        return ((g + 1.0) ** 2 / (4.0 * g)) ** (g / (g - 1.0)) * 4.0 / (g + 1.0)
+    m2 = m * m
+    p02 = ((g + 1.0) ** 2 * m2 / (4.0 * g * m2 - 2.0 * (g - 1.0))) ** (g / (g - 1.0)) * (
+        (1.0 - g + 2.0 * g * m2) / (g + 1.0)
+    )
+    return (p02 - 1.0) * 2.0 / (g * m2)
+
+
+def freestream_direction(alpha: float, beta: float) -> np.ndarray:
+    """Unit vector of the air velocity relative to the body, body axes.
+
+    Parameters
+    ----------
+    alpha, beta
+        Angle of attack and sideslip (rad).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(cos a cos b, -sin b, sin a cos b)``.
+    """
+    a = validate.number("alpha", alpha, "rad")
+    b = validate.number("beta", beta, "rad")
+    return np.array([math.cos(a) * math.cos(b), -math.sin(b), math.sin(a) * math.cos(b)])
+
+
+def freestream_directions(alpha: np.ndarray, beta: np.ndarray) -> np.ndarray:
+    """Vectorised :func:`freestream_direction` for arrays of equal shape (rad) -> ``(n, 3)``."""
+    a = np.asarray(alpha, dtype=float).ravel()
+    b = np.asarray(beta, dtype=float).ravel()
+    return np.column_stack([np.cos(a) * np.cos(b), -np.sin(b), np.sin(a) * np.cos(b)])
+
+
+def wind_axes(alpha: float, beta: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Drag, side-force and lift unit vectors ``(v, s, l)`` in body axes (rad in).
+
+    ``v`` is the freestream direction, ``l = (-sin a, 0, cos a)`` (up, normal to ``v``) and
+    ``s = l x v`` (to the right; ``+y`` at zero sideslip).
+    """
+    v = freestream_direction(alpha, beta)
+    l = np.array([-math.sin(alpha), 0.0, math.cos(alpha)])
+    s = np.cross(l, v)
+    return v, s, l
+
+
+# --------------------------------------------------------------------------------------------
+# Local-inclination pressure relations (numpy; tabulated for the kernels)
+# --------------------------------------------------------------------------------------------
+
+
+def prandtl_meyer(mach: np.ndarray, gamma: float) -> np.ndarray:
+    """Prandtl-Meyer function nu(M) (rad) for M >= 1."""
+    m = np.asarray(mach, dtype=float)
+    k = (gamma + 1.0) / (gamma - 1.0)
+    r = np.sqrt(np.maximum(m * m - 1.0, 0.0))
+    return np.sqrt(k) * np.arctan(np.sqrt(1.0 / k) * r) - np.arctan(r)
+
+
+def _inverse_prandtl_meyer(nu: np.ndarray, gamma: float) -> np.ndarray:
+    """Mach number with nu(M) = nu (vectorised bisection in log M; nu below nu_max)."""
+    nu = np.asarray(nu, dtype=float)
+    lo = np.zeros_like(nu)  # log(1)
+    hi = np.full_like(nu, math.log(1e8))
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        f = prandtl_meyer(np.exp(mid), gamma) - nu
+        hi = np.where(f > 0.0, mid, hi)
+        lo = np.where(f > 0.0, lo, mid)
+    return np.exp(0.5 * (lo + hi))
+
+
+def oblique_shock_cp(delta: np.ndarray, mach: float, gamma: float) -> tuple[np.ndarray, float]:
+    """Tangent-wedge pressure coefficient for flow deflections ``delta`` (rad, >= 0).
+
+    Weak attached oblique shock from the theta-beta-M relation, written in ``1/M^2`` so that
+    ``mach = inf`` is the hypersonic limit. Beyond the detachment angle the coefficient is
+    blended to the stagnation value: ``Cp = Cp_d + (Cp_max - Cp_d)(sin^2 d - sin^2 d_d)/(1 - sin^2
+    d_d)`` (continuous, and ``Cp_max`` at normal incidence).
+
+    Returns
+    -------
+    (numpy.ndarray, float)
+        ``Cp(delta)`` and the detachment angle (rad).
+    """
+    g = gamma
+    inv = 0.0 if math.isinf(mach) else 1.0 / (mach * mach)
+    mu = math.asin(math.sqrt(inv)) if inv > 0.0 else 0.0
+    beta = np.linspace(mu, 0.5 * math.pi, 40001)
+    s2 = np.sin(beta) ** 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        theta = np.arctan(2.0 / np.tan(beta) * (s2 - inv) / (g + np.cos(2.0 * beta) + 2.0 * inv))
+    theta[0] = 0.0
+    theta[-1] = 0.0
+    imax = int(np.argmax(theta))
+    theta_max = float(theta[imax])
+    d = np.asarray(delta, dtype=float)
+    b_weak = np.interp(np.minimum(d, theta_max), theta[: imax + 1], beta[: imax + 1])
+    cp = 4.0 / (g + 1.0) * (np.sin(b_weak) ** 2 - inv)
+    cp_d = 4.0 / (g + 1.0) * (math.sin(beta[imax]) ** 2 - inv)
+    cpm = cp_max(mach, g)
+    sd2 = math.sin(theta_max) ** 2
+    blend = cp_d + (cpm - cp_d) * (np.sin(d) ** 2 - sd2) / (1.0 - sd2)
+    return np.where(d > theta_max, blend, cp), theta_max
+
+
+def prandtl_meyer_cp(delta: np.ndarray, mach: float, gamma: float) -> np.ndarray:
+    """Expansion pressure coefficient for turning ``delta`` (rad, >= 0) away from the freestream.
+
+    Prandtl-Meyer from freestream: ``nu(M2) = nu(M) + delta``; isentropic ``p2/p``; vacuum
+    ``Cp = -2/(gamma M^2)`` once ``nu`` exceeds ``nu_max``. Zero at ``mach = inf``.
+    """
+    d = np.asarray(delta, dtype=float)
+    if math.isinf(mach):
+        return np.zeros_like(d)
+    g = gamma
+    nu_max = 0.5 * math.pi * (math.sqrt((g + 1.0) / (g - 1.0)) - 1.0)
+    nu = float(prandtl_meyer(np.array(mach), g)) + d
+    vac = nu >= nu_max
+    m2 = _inverse_prandtl_meyer(np.minimum(nu, nu_max * (1.0 - 1e-12)), g)
+    t1 = 1.0 + 0.5 * (g - 1.0) * mach * mach
+    t2 = 1.0 + 0.5 * (g - 1.0) * m2 * m2
+    p_ratio = (t1 / t2) ** (g / (g - 1.0))
+    cp = (p_ratio - 1.0) * 2.0 / (g * mach * mach)
+    return np.where(vac, -2.0 / (g * mach * mach), cp)
+
+
+def tangent_wedge_table(mach: float, gamma: float, points: int = TABLE_POINTS) -> np.ndarray:
+    """Cp as a function of ``c = n.v`` on a uniform grid ``c = -1 ... 1`` (``points`` values).
+
+    ``c < 0``: windward, deflection ``asin(-c)``, tangent wedge (:func:`oblique_shock_cp`);
+    ``c > 0``: leeward, expansion ``asin(c)`` (:func:`prandtl_meyer_cp`).
+    """
+    c = np.linspace(-1.0, 1.0, points)
+    wind = c < 0.0
+    cp = np.empty(points)
+    cp[wind] = oblique_shock_cp(np.arcsin(-c[wind]), mach, gamma)[0]
+    cp[~wind] = prandtl_meyer_cp(np.arcsin(c[~wind]), mach, gamma)
+    return cp
+
+
+def base_cp(mach: float, gamma: float, base: str) -> float:
+    """Pressure coefficient on shadowed area.
+
+    ``"zero"`` (default: ``p = p_inf``, the Newtonian convention), ``"vacuum"``
+    (``-2/(gamma M^2)``) or ``"one-over-m2"`` (the empirical base pressure ``-1/M^2``).
+    All three are 0 at ``mach = inf``.
+    """
+    validate.choice("base", base, BASES)
+    if base == "zero" or math.isinf(mach):
+        return 0.0
+    if base == "vacuum":
+        return -2.0 / (gamma * mach * mach)
+    return -1.0 / (mach * mach)
+
+
+#: Shadow-pressure options of :func:`base_cp`.
+BASES = ("zero", "vacuum", "one-over-m2")

@@ -1,0 +1,492 @@
+"""Panel aerodynamics of a triangle mesh: per-face Cp, forces and moments, sweeps.
+
+The friendly layer around :mod:`aero.kernels`: it takes a :class:`trimesh.Trimesh` (body axes of
+the README: nose at the origin, ``x`` aft, ``z`` up), flow conditions in radians and a
+:class:`aero.flow.Gas`, and returns coefficients with the README signs.
+
+Pressure models (``model=``)
+----------------------------
+``"newtonian"``
+    ``Cp = 2 sin^2 d`` on windward faces, ``d`` the inclination of the face to the freestream
+    (``sin d = -n.v``).
+``"modified-newtonian"`` (default)
+    ``Cp = Cp_max sin^2 d``, ``Cp_max`` from the Rayleigh pitot relation (:func:`aero.flow.cp_max`).
+``"tangent-wedge"``
+    HABP-style: tangent wedge (weak oblique shock, blended to ``Cp_max`` beyond detachment) on
+    windward faces, Prandtl-Meyer expansion from the freestream on leeward faces (0 at M = inf).
+
+Shadow (``shadow=``) and shadowed pressure (``base=``)
+------------------------------------------------------
+``"backface"``
+    A face is shadowed when it faces away from the flow (``n.v >= 0``).
+``"occlusion"`` (default)
+    Also hides windward faces that another part of the body screens from the freestream,
+    by trimesh ray casting (embree when installed) from ``samples`` points per face towards
+    ``-v``: the hidden fraction of a face is the fraction of its sample rays that hit the body.
+    Results are cached on the mesh per flow direction. A mesh that trimesh finds convex
+    cannot occlude itself, so no rays are cast for it (``occlusion == backface`` exactly).
+Shadowed area carries ``Cp = 0`` by default (``base="zero"``: freestream pressure, the
+Newtonian convention); ``"vacuum"`` (``-2/(gamma M^2)``) and ``"one-over-m2"`` (``-1/M^2``)
+are base-pressure options. In the tangent-wedge model back faces get Prandtl-Meyer and only the
+occluded part of windward faces takes ``base``.
+
+Coefficients
+------------
+``CA, CY, CN`` body axes (``+x, +y, +z``); ``CD`` along ``v``, ``CL`` along
+``l = (-sin a, 0, cos a)``, ``CS`` along ``s = l x v`` (right); ``Cl = -M_x``, ``Cm = +M_y``,
+``Cn = -M_z`` about the reference moment point, divided by ``q S L``; ``LD = CL/CD``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+
+from aero import flow, kernels
+from aero.flow import Gas
+from geometry import validate
+
+#: Keys of :func:`coefficients` (and columns of an :class:`aero.table.AeroTable` after the
+#: condition columns).
+COEFFICIENTS = ("CA", "CY", "CN", "CD", "CS", "CL", "Cl", "Cm", "Cn", "LD")
+
+SHADOWS = ("occlusion", "backface")
+
+#: Barycentric sample points per face for the occlusion rays.
+_SAMPLES = {
+    1: np.array([[1 / 3, 1 / 3, 1 / 3]]),
+    3: np.array([[2 / 3, 1 / 6, 1 / 6], [1 / 6, 2 / 3, 1 / 6], [1 / 6, 1 / 6, 2 / 3]]),
+    4: np.array(
+        [[1 / 3, 1 / 3, 1 / 3], [2 / 3, 1 / 6, 1 / 6], [1 / 6, 2 / 3, 1 / 6], [1 / 6, 1 / 6, 2 / 3]]
+    ),
+}
+_OCC_CACHE_SIZE = 2048
+
+
+@dataclass(frozen=True)
+class Reference:
+    """Reference values of the coefficients.
+
+    Parameters
+    ----------
+    area
+        Reference area S (m^2), > 0.
+    length
+        Reference length L (m), > 0.
+    moment_point
+        Moment reference point in body axes (m); default the nose (origin).
+    """
+
+    area: float
+    length: float
+    moment_point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "area", validate.positive("reference area", self.area, "m^2"))
+        object.__setattr__(self, "length", validate.positive("reference length", self.length, "m"))
+        p = validate.finite_array("moment point", self.moment_point, "m")
+        if p.size != 3:
+            raise ValueError(f"moment point must be three numbers x,y,z (m), got {p.size}")
+        object.__setattr__(self, "moment_point", tuple(float(x) for x in p))
+
+    def with_moment_point(self, point) -> Reference:
+        """The same reference about another moment point (m)."""
+        return Reference(self.area, self.length, tuple(point))
+
+    def as_dict(self) -> dict:
+        return {"area": self.area, "length": self.length, "moment_point": list(self.moment_point)}
+
+
+def reference_of(mesh) -> Reference:
+    """Reference values of a mesh.
+
+    ``mesh.metadata["reference"]`` (``{"area", "length", "moment_point"}``) when present.
+    Otherwise the README convention computed from the bounds: with ``w`` and ``h`` the extents
+    in ``y`` and ``z``, ``S = pi w h / 4`` and ``L = sqrt(w h)`` (base diameter of a round
+    body, equivalent diameter of an elliptic one), moment point the origin.
+    """
+    _check_mesh(mesh)
+    ref = getattr(mesh, "metadata", {}).get("reference")
+    if ref:
+        return Reference(
+            area=ref["area"], length=ref["length"],
+            moment_point=tuple(ref.get("moment_point", (0.0, 0.0, 0.0))),
+        )
+    ext = np.ptp(np.asarray(mesh.vertices), axis=0)
+    w, h = float(ext[1]), float(ext[2])
+    if w <= 0.0 or h <= 0.0:
+        raise ValueError(
+            "mesh has no metadata['reference'] and zero extent in y or z: pass a Reference "
+            "(reference area > 0 m^2, reference length > 0 m)"
+        )
+    return Reference(area=math.pi * w * h / 4.0, length=math.sqrt(w * h))
+
+
+# --------------------------------------------------------------------------------------------
+# mesh preparation and occlusion
+# --------------------------------------------------------------------------------------------
+
+
+def _check_mesh(mesh) -> None:
+    if not (hasattr(mesh, "faces") and hasattr(mesh, "vertices") and hasattr(mesh, "_cache")):
+        raise ValueError(f"mesh must be a trimesh.Trimesh, got {type(mesh).__name__}")
+    if len(mesh.faces) == 0:
+        raise ValueError("mesh must have at least one face, got 0")
+    if not np.all(np.isfinite(np.asarray(mesh.vertices))):
+        raise ValueError("mesh vertices must be finite")
+
+
+class _Prepared:
+    """Arrays of a mesh used by the kernels (cached on the mesh)."""
+
+    __slots__ = ("normals", "an", "arn", "areas", "centroids", "convex", "scale", "key")
+
+    def __init__(self, mesh) -> None:
+        self.areas = np.ascontiguousarray(mesh.area_faces, dtype=float)
+        self.normals = np.ascontiguousarray(mesh.face_normals, dtype=float)
+        self.centroids = np.ascontiguousarray(mesh.triangles_center, dtype=float)
+        self.an = np.ascontiguousarray(self.normals * self.areas[:, None])
+        rxn = np.cross(self.centroids, self.normals)
+        self.arn = np.ascontiguousarray(rxn * self.areas[:, None])
+        self.convex = bool(mesh.is_convex)
+        self.scale = float(np.linalg.norm(np.ptp(np.asarray(mesh.vertices), axis=0)))
+        self.key = mesh_hash(mesh)
+
+
+def _prepared(mesh) -> _Prepared:
+    _check_mesh(mesh)
+    p = mesh._cache["aeroshell:prepared"]
+    if p is None:
+        p = _Prepared(mesh)
+        mesh._cache["aeroshell:prepared"] = p
+    return p
+
+
+def mesh_hash(mesh) -> str:
+    """SHA-256 (hex, first 16 characters) of the vertices and faces of a mesh."""
+    h = hashlib.sha256()
+    h.update(np.ascontiguousarray(mesh.vertices, dtype=np.float64).tobytes())
+    h.update(np.ascontiguousarray(mesh.faces, dtype=np.int64).tobytes())
+    return h.hexdigest()[:16]
+
+
+def occluded_faces(mesh, direction, samples: int = 4, use_hull: bool = True):
+    """Windward faces hidden from the freestream ``direction`` by another part of the body.
+
+    Parameters
+    ----------
+    mesh
+        The body.
+    direction
+        Unit freestream direction (3,) in body axes.
+    samples
+        Ray origins per face: 1 (centroid), 3 or 4 (centroid and three inner points).
+    use_hull
+        Skip the rays for a convex mesh (it cannot occlude itself). ``False`` forces them.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        Indices of the faces with hidden area (int64) and the hidden fraction of each
+        (``k/samples``, 0 < frac <= 1). Cached on the mesh per direction.
+    """
+    if isinstance(samples, bool) or samples not in _SAMPLES:
+        raise ValueError(f"samples must be one of 1, 3, 4; got {samples!r}")
+    prep = _prepared(mesh)
+    v = np.asarray(direction, dtype=float).reshape(3)
+    if use_hull and prep.convex:
+        return np.zeros(0, dtype=np.int64), np.zeros(0)
+    cache = mesh._cache["aeroshell:occlusion"]
+    if cache is None:
+        cache = OrderedDict()
+        mesh._cache["aeroshell:occlusion"] = cache
+    key = (tuple(np.round(v, 12)), samples)
+    hit = cache.get(key)
+    if hit is not None:
+        cache.move_to_end(key)
+        return hit
+    c = prep.normals @ v
+    wind = np.flatnonzero(c < 0.0)
+    if wind.size == 0:
+        out = (np.zeros(0, dtype=np.int64), np.zeros(0))
+    else:
+        bary = _SAMPLES[samples]
+        tri = np.asarray(mesh.triangles)[wind]  # (W, 3, 3)
+        pts = np.einsum("sk,wkj->wsj", bary, tri).reshape(-1, 3)
+        offset = 1e-6 * max(prep.scale, 1e-12)
+        pts += np.repeat(prep.normals[wind], samples, axis=0) * offset
+        dirs = np.ascontiguousarray(np.broadcast_to(-v, pts.shape))
+        blocked = mesh.ray.intersects_any(ray_origins=pts, ray_directions=dirs)
+        frac = blocked.reshape(-1, samples).mean(axis=1)
+        sel = frac > 0.0
+        out = (wind[sel].astype(np.int64), frac[sel].astype(float))
+    cache[key] = out
+    if len(cache) > _OCC_CACHE_SIZE:
+        cache.popitem(last=False)
+    return out
+
+
+def _occlusion_rows(mesh, dirs: np.ndarray, shadow: str, samples: int, progress=None):
+    nd = dirs.shape[0]
+    ptr = np.zeros(nd + 1, dtype=np.int64)
+    if shadow == "backface":
+        return ptr, np.zeros(0, dtype=np.int64), np.zeros(0)
+    idx, frac = [], []
+    for d in range(nd):
+        i, f = occluded_faces(mesh, dirs[d], samples=samples)
+        idx.append(i)
+        frac.append(f)
+        ptr[d + 1] = ptr[d] + i.size
+        if progress is not None:
+            progress.update(1)
+    return ptr, np.concatenate(idx).astype(np.int64), np.concatenate(frac).astype(float)
+
+
+# --------------------------------------------------------------------------------------------
+# public API
+# --------------------------------------------------------------------------------------------
+
+
+def _check_flow(alpha, beta, model, gas, shadow, base):
+    validate.in_range("alpha", alpha, -math.pi, math.pi, "rad")
+    validate.in_range("beta", beta, -0.5 * math.pi, 0.5 * math.pi, "rad")
+    flow.model_code(model)
+    if not isinstance(gas, Gas):
+        raise ValueError(f"gas must be an aero.flow.Gas, got {type(gas).__name__}")
+    validate.choice("shadow", shadow, SHADOWS)
+    validate.choice("base", base, flow.BASES)
+
+
+def surface_cp(
+    mesh,
+    alpha: float,
+    beta: float = 0.0,
+    mach: float = np.inf,
+    model: str = "modified-newtonian",
+    gas: Gas = Gas(),  # noqa: B008 - frozen, immutable default
+    shadow: str = "occlusion",
+    base: str = "zero",
+    samples: int = 4,
+) -> np.ndarray:
+    """Pressure coefficient of every face (-), shape ``(n_faces,)``.
+
+    Parameters
+    ----------
+    mesh
+        Triangle mesh in body axes (m).
+    alpha, beta
+        Angle of attack and sideslip (rad).
+    mach
+        Freestream Mach number (-), >= 1 (warns below 5); ``np.inf`` is the hypersonic limit.
+    model, gas, shadow, base, samples
+        See the module notes. A partly hidden face gets the area-weighted mean of its lit and
+        hidden parts.
+    """
+    _check_flow(alpha, beta, model, gas, shadow, base)
+    m = flow.check_mach(mach)
+    prep = _prepared(mesh)
+    v = flow.freestream_direction(alpha, beta)
+    c = prep.normals @ v
+    cpb = flow.base_cp(m, gas.gamma, base)
+    if model == "tangent-wedge":
+        tab = flow.tangent_wedge_table(m, gas.gamma)[None, :]
+        cp = kernels.face_cp_table(prep.normals, v, tab, 0)
+    else:
+        k = 2.0 if model == "newtonian" else flow.cp_max(m, gas.gamma)
+        cp = np.where(c < 0.0, k * c * c, cpb)
+    if shadow == "occlusion":
+        idx, frac = occluded_faces(mesh, v, samples=samples)
+        cp[idx] = (1.0 - frac) * cp[idx] + frac * cpb
+    return cp
+
+
+def coefficients(
+    mesh,
+    alpha: float,
+    beta: float = 0.0,
+    mach: float = np.inf,
+    model: str = "modified-newtonian",
+    gas: Gas = Gas(),  # noqa: B008
+    reference: Reference | None = None,
+    shadow: str = "occlusion",
+    base: str = "zero",
+    samples: int = 4,
+) -> dict:
+    """Force and moment coefficients at one flow condition.
+
+    Parameters are those of :func:`surface_cp`; ``reference`` defaults to
+    :func:`reference_of` ``(mesh)``.
+
+    Returns
+    -------
+    dict
+        ``CA CY CN CD CS CL Cl Cm Cn LD`` as floats (README signs).
+    """
+    out = sweep(mesh, [alpha], [beta], [mach], model=model, gas=gas, reference=reference,
+                shadow=shadow, base=base, samples=samples)
+    return {k: float(out[k][0]) for k in COEFFICIENTS}
+
+
+def sweep(
+    mesh,
+    alpha,
+    beta=(0.0,),
+    mach=(np.inf,),
+    model: str = "modified-newtonian",
+    gas: Gas = Gas(),  # noqa: B008
+    reference: Reference | None = None,
+    shadow: str = "occlusion",
+    base: str = "zero",
+    samples: int = 4,
+    progress: bool = False,
+) -> dict:
+    """Coefficients over the grid ``mach x beta x alpha`` (alpha varying fastest).
+
+    Parameters
+    ----------
+    alpha, beta
+        Angles (rad), 1-D.
+    mach
+        Mach numbers (-), 1-D.
+
+    Returns
+    -------
+    dict
+        ``alpha``, ``beta`` (rad), ``mach`` and the :data:`COEFFICIENTS`, each an array of
+        ``len(mach) * len(beta) * len(alpha)`` values.
+    """
+    a = validate.finite_array("alpha", alpha, "rad")
+    b = validate.finite_array("beta", beta, "rad")
+    try:
+        mv = np.atleast_1d(np.asarray(mach, dtype=float)).ravel()
+    except (TypeError, ValueError):
+        raise ValueError(f"mach must be numbers >= 1 (or inf), got {mach!r}") from None
+    if mv.size == 0:
+        raise ValueError("mach must contain at least one value, got an empty range")
+    for x in a:
+        validate.in_range("alpha", x, -math.pi, math.pi, "rad")
+    for x in b:
+        validate.in_range("beta", x, -0.5 * math.pi, 0.5 * math.pi, "rad")
+    _check_flow(0.0, 0.0, model, gas, shadow, base)
+    mv = np.array([flow.check_mach(x) for x in mv])
+    ref = reference_of(mesh) if reference is None else reference
+    if not isinstance(ref, Reference):
+        raise ValueError(f"reference must be an aero.panel.Reference, got {type(ref).__name__}")
+    prep = _prepared(mesh)
+
+    bb, aa = np.meshgrid(b, a, indexing="ij")  # direction d = ib * na + ia
+    aa, bb = aa.ravel(), bb.ravel()
+    dirs = np.ascontiguousarray(flow.freestream_directions(aa, bb))
+    nd, nm = dirs.shape[0], mv.size
+
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=nd * (2 if shadow == "occlusion" and not prep.convex else 1),
+                   desc="aero", unit="dir", file=__import__("sys").stderr, leave=False)
+    ptr, idx, frac = _occlusion_rows(mesh, dirs, shadow, samples, bar)
+    cpb = np.array([flow.base_cp(m, gas.gamma, base) for m in mv])
+
+    sums = np.empty((nm, nd, 6))
+    if model == "tangent-wedge":
+        tables = np.stack([flow.tangent_wedge_table(m, gas.gamma) for m in mv])
+        for d0, d1 in _batches(nd):
+            cd = np.repeat(np.arange(d0, d1, dtype=np.int64), nm)
+            cr = np.tile(np.arange(nm, dtype=np.int64), d1 - d0)
+            out = kernels.table_sums(prep.normals, prep.an, prep.arn, dirs, cd, cr, tables,
+                                     cpb[cr], ptr, idx, frac)
+            sums[:, d0:d1, :] = out.reshape(d1 - d0, nm, 6).transpose(1, 0, 2)
+            if bar is not None:
+                bar.update(d1 - d0)
+    else:
+        k = np.array([2.0 if model == "newtonian" else flow.cp_max(m, gas.gamma) for m in mv])
+        for d0, d1 in _batches(nd):
+            sub_ptr = ptr[d0:d1 + 1] - ptr[d0]
+            sl = slice(ptr[d0], ptr[d1])
+            imp, sh = kernels.newtonian_sums(prep.normals, prep.an, prep.arn, dirs[d0:d1],
+                                             sub_ptr, idx[sl], frac[sl])
+            sums[:, d0:d1, :] = k[:, None, None] * imp[None] + cpb[:, None, None] * sh[None]
+            if bar is not None:
+                bar.update(d1 - d0)
+    if bar is not None:
+        bar.close()
+
+    res = _coefficients_from_sums(sums.reshape(-1, 6), np.tile(aa, nm), np.tile(bb, nm), ref)
+    res["alpha"] = np.tile(aa, nm)
+    res["beta"] = np.tile(bb, nm)
+    res["mach"] = np.repeat(mv, nd)
+    return res
+
+
+def _batches(n: int, size: int = 64):
+    for s in range(0, n, size):
+        yield s, min(s + size, n)
+
+
+def _coefficients_from_sums(sums: np.ndarray, alpha: np.ndarray, beta: np.ndarray,
+                            ref: Reference) -> dict:
+    force = -sums[:, :3]  # / q, N/Pa = m^2
+    mom0 = -sums[:, 3:]  # about the origin, m^3
+    p = np.asarray(ref.moment_point, dtype=float)
+    mom = mom0 - np.cross(p, force)
+    cf = force / ref.area
+    cm = mom / (ref.area * ref.length)
+    ca, cb = np.cos(alpha), np.cos(beta)
+    sa, sb = np.sin(alpha), np.sin(beta)
+    v = np.column_stack([ca * cb, -sb, sa * cb])
+    l = np.column_stack([-sa, np.zeros_like(sa), ca])
+    s = np.cross(l, v)
+    cd = np.einsum("ij,ij->i", cf, v)
+    cl = np.einsum("ij,ij->i", cf, l)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ld = np.where(cd != 0.0, cl / cd, np.nan)
+    return {
+        "CA": cf[:, 0], "CY": cf[:, 1], "CN": cf[:, 2],
+        "CD": cd, "CS": np.einsum("ij,ij->i", cf, s), "CL": cl,
+        "Cl": -cm[:, 0], "Cm": cm[:, 1], "Cn": -cm[:, 2], "LD": ld,
+    }
+
+
+def transfer_moments(coeffs, from_point, to_point, length: float):
+    """Moment coefficients about another moment point.
+
+    ``M' = M + (P - P') x F``; with the README signs this changes ``Cl``, ``Cm``, ``Cn``.
+
+    Parameters
+    ----------
+    coeffs
+        A dict or DataFrame with ``CA CY CN Cl Cm Cn`` (scalars or arrays).
+    from_point, to_point
+        Old and new moment points, body axes (m).
+    length
+        Reference length (m) of the coefficients.
+
+    Returns
+    -------
+    Same type as ``coeffs`` (a copy) with ``Cl``, ``Cm``, ``Cn`` about ``to_point``.
+    """
+    length = validate.positive("reference length", length, "m")
+    p0 = validate.finite_array("from_point", from_point, "m")
+    p1 = validate.finite_array("to_point", to_point, "m")
+    if p0.size != 3 or p1.size != 3:
+        raise ValueError("moment points must be three numbers x,y,z (m)")
+    d = (p0 - p1) / length
+    fx, fy, fz = (np.asarray(coeffs[k], dtype=float) for k in ("CA", "CY", "CN"))
+    mx = -np.asarray(coeffs["Cl"], dtype=float) + (d[1] * fz - d[2] * fy)
+    my = np.asarray(coeffs["Cm"], dtype=float) + (d[2] * fx - d[0] * fz)
+    mz = -np.asarray(coeffs["Cn"], dtype=float) + (d[0] * fy - d[1] * fx)
+    out = coeffs.copy()
+    if isinstance(out, dict):
+        out["Cl"], out["Cm"], out["Cn"] = (_scalar(-mx), _scalar(my), _scalar(-mz))
+    else:
+        out["Cl"], out["Cm"], out["Cn"] = -mx, my, -mz
+    return out
+
+
+def _scalar(x: np.ndarray):
+    return float(x) if np.ndim(x) == 0 else x

@@ -1,0 +1,277 @@
+"""Aerodynamic databases: :class:`AeroTable` over alpha, beta and Mach; CSV / Parquet files.
+
+A table is a pandas frame with the columns :data:`COLUMNS` (angles in degrees at this edge,
+``mach`` may be ``inf``), the :class:`aero.panel.Reference` it was made for, and a ``meta``
+dict (mesh hash, model, gas, shadow, base pressure, software version). Files keep all three:
+Parquet in the schema metadata (key ``aeroshell``), CSV in a first line
+``# aeroshell-table {json}``.
+
+Stability derivatives (:func:`stability_derivatives`) are per radian.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from aero import flow, panel
+from aero.flow import Gas
+from aero.panel import COEFFICIENTS, Reference
+from geometry import validate
+
+#: Columns of :attr:`AeroTable.frame`, in order.
+COLUMNS = ("alpha_deg", "beta_deg", "mach") + COEFFICIENTS
+_CSV_TAG = "# aeroshell-table "
+_FORMAT = 1
+
+
+@dataclass
+class AeroTable:
+    """Coefficients over a grid of flow conditions.
+
+    Attributes
+    ----------
+    frame
+        ``pandas.DataFrame`` with :data:`COLUMNS` (rows ordered by mach, beta, alpha).
+    reference
+        Reference area, length and moment point of the coefficients.
+    meta
+        Provenance: ``mesh_hash``, ``model``, ``gas`` (name, gamma), ``shadow``, ``base``,
+        ``n_faces`` and anything else the producer adds (JSON-serialisable).
+    """
+
+    frame: pd.DataFrame
+    reference: Reference
+    meta: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        missing = [c for c in COLUMNS if c not in self.frame.columns]
+        if missing:
+            raise ValueError(f"AeroTable frame is missing columns {missing}")
+        if not isinstance(self.reference, Reference):
+            raise ValueError("AeroTable reference must be an aero.panel.Reference")
+
+    def __len__(self) -> int:
+        return len(self.frame)
+
+    # ---------------------------------------------------------------- selection
+    def select(self, beta_deg: float | None = None, mach: float | None = None) -> pd.DataFrame:
+        """Rows at one sideslip and/or Mach number, sorted by ``alpha_deg`` (a copy).
+
+        ``None`` keeps every value; a value not in the table raises ``ValueError`` listing
+        the available ones.
+        """
+        f = self.frame
+        for col, val in (("beta_deg", beta_deg), ("mach", mach)):
+            if val is None:
+                continue
+            avail = np.unique(f[col].to_numpy())
+            hit = np.isclose(f[col].to_numpy(), float(val), rtol=1e-12, atol=1e-9) | (
+                np.isinf(float(val)) & (f[col].to_numpy() == float(val))
+            )
+            if not hit.any():
+                raise ValueError(f"{col} = {val:g} is not in the table; available: "
+                                 f"{', '.join(f'{x:g}' for x in avail)}")
+            f = f[hit]
+        return f.sort_values(["mach", "beta_deg", "alpha_deg"]).reset_index(drop=True)
+
+    def with_moment_point(self, point) -> AeroTable:
+        """The same table with moments about another point (m, body axes)."""
+        new_ref = self.reference.with_moment_point(point)
+        frame = panel.transfer_moments(self.frame, self.reference.moment_point,
+                                       new_ref.moment_point, self.reference.length)
+        return AeroTable(frame, new_ref, dict(self.meta))
+
+    # ---------------------------------------------------------------- files
+    def _meta_blob(self) -> str:
+        return json.dumps({"format": _FORMAT, "reference": self.reference.as_dict(),
+                           "meta": self.meta}, default=_json_default, allow_nan=True)
+
+    def write(self, path) -> Path:
+        """Write ``.csv`` or ``.parquet`` (chosen by suffix) atomically; returns the path."""
+        from geometry.files import atomic_path
+
+        p = Path(path)
+        suffix = p.suffix.lower()
+        if suffix not in (".csv", ".parquet"):
+            raise ValueError(f"table file must end in .csv or .parquet, got {p.name!r}")
+        frame = self.frame.loc[:, list(COLUMNS)]
+        with atomic_path(p) as tmp:
+            if suffix == ".csv":
+                with open(tmp, "w", encoding="utf-8", newline="") as fh:
+                    fh.write(_CSV_TAG + self._meta_blob() + "\n")
+                    frame.to_csv(fh, index=False, float_format="%.17g")
+            else:
+                import pyarrow as pa
+                import pyarrow.parquet as pq
+
+                t = pa.Table.from_pandas(frame, preserve_index=False)
+                md = dict(t.schema.metadata or {})
+                md[b"aeroshell"] = self._meta_blob().encode()
+                pq.write_table(t.replace_schema_metadata(md), tmp)
+        return p
+
+
+def read_table(path) -> AeroTable:
+    """Load a file written by :meth:`AeroTable.write` (``ValueError`` if it is not one)."""
+    p = Path(path)
+    if not p.is_file():
+        raise ValueError(f"table file {str(p)!r} does not exist or is not a file")
+    suffix = p.suffix.lower()
+    try:
+        if suffix == ".csv":
+            with open(p, encoding="utf-8") as fh:
+                first = fh.readline()
+                if not first.startswith(_CSV_TAG):
+                    raise ValueError("missing '# aeroshell-table' header line")
+                blob = json.loads(first[len(_CSV_TAG):])
+                frame = pd.read_csv(fh)
+        elif suffix == ".parquet":
+            import pyarrow.parquet as pq
+
+            t = pq.read_table(p)
+            raw = (t.schema.metadata or {}).get(b"aeroshell")
+            if raw is None:
+                raise ValueError("no 'aeroshell' metadata in the Parquet schema")
+            blob = json.loads(raw.decode())
+            frame = t.to_pandas()
+        else:
+            raise ValueError("table file must end in .csv or .parquet")
+    except ValueError as exc:
+        raise ValueError(f"{p.name}: not an aeroshell table ({exc})") from None
+    except Exception as exc:  # pyarrow / parser errors
+        raise ValueError(f"{p.name}: cannot read table ({type(exc).__name__}: {exc})") from None
+    r = blob["reference"]
+    ref = Reference(r["area"], r["length"], tuple(r["moment_point"]))
+    frame = frame.astype({c: float for c in COLUMNS})
+    return AeroTable(frame.loc[:, list(COLUMNS)], ref, blob.get("meta", {}))
+
+
+def _version() -> str:
+    from importlib import metadata
+
+    try:
+        return metadata.version("aeroshell")
+    except metadata.PackageNotFoundError:  # pragma: no cover - source checkout
+        return "unknown"
+
+
+def _json_default(o):
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, np.generic):
+        return o.item()
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def build_table(
+    mesh,
+    alpha_deg,
+    beta_deg=(0.0,),
+    mach=(np.inf,),
+    model: str = "modified-newtonian",
+    gas: Gas = Gas(),  # noqa: B008 - frozen, immutable default
+    reference: Reference | None = None,
+    shadow: str = "occlusion",
+    base: str = "zero",
+    samples: int = 4,
+    progress: bool = False,
+) -> AeroTable:
+    """Sweep a mesh over ``alpha_deg x beta_deg x mach`` and return the table.
+
+    Parameters
+    ----------
+    mesh
+        Triangle mesh in body axes (m).
+    alpha_deg, beta_deg
+        Angles of attack and sideslip (deg), 1-D, within [-180, 180] and [-90, 90].
+    mach
+        Freestream Mach numbers (-), >= 1 (warns below 5), ``inf`` allowed.
+    model, gas, reference, shadow, base, samples
+        As in :func:`aero.panel.coefficients`.
+    progress
+        Show a tqdm bar on stderr.
+    """
+    a = validate.finite_array("alpha_deg", alpha_deg, "deg")
+    b = validate.finite_array("beta_deg", beta_deg, "deg")
+    for x in a:
+        validate.in_range("alpha_deg", x, -180.0, 180.0, "deg")
+    for x in b:
+        validate.in_range("beta_deg", x, -90.0, 90.0, "deg")
+    ref = panel.reference_of(mesh) if reference is None else reference
+    res = panel.sweep(mesh, np.radians(a), np.radians(b), mach, model=model, gas=gas,
+                      reference=ref, shadow=shadow, base=base, samples=samples,
+                      progress=progress)
+    nm = res["mach"].size // (a.size * b.size)
+    # the degrees exactly as given (no radian round trip); rows: mach, beta, alpha fastest
+    frame = pd.DataFrame({"alpha_deg": np.tile(np.tile(a, b.size), nm),
+                          "beta_deg": np.tile(np.repeat(b, a.size), nm), "mach": res["mach"]})
+    for k in COEFFICIENTS:
+        frame[k] = res[k]
+    meta = {
+        "mesh_hash": panel.mesh_hash(mesh), "n_faces": int(len(mesh.faces)), "model": model,
+        "gas": {"name": gas.name, "gamma": gas.gamma}, "shadow": shadow, "base": base,
+        "samples": samples, "cp_max": {f"{m:g}": flow.cp_max(m, gas.gamma)
+                                        for m in np.unique(res["mach"])},
+        "software": f"aeroshell {_version()}",
+    }
+    return AeroTable(frame, ref, meta)
+
+
+def stability_derivatives(table: AeroTable) -> pd.DataFrame:
+    """Static stability derivatives from a table, per radian.
+
+    ``Cm_alpha = dCm/dalpha`` along each (beta, mach) alpha sweep, ``Cn_beta = dCn/dbeta`` and
+    ``Cl_beta = dCl/dbeta`` along each (alpha, mach) beta sweep (second-order finite
+    differences, ``numpy.gradient``). A derivative needs at least two values of its angle;
+    otherwise it is NaN. Stable: ``Cm_alpha < 0``, ``Cn_beta > 0``, ``Cl_beta < 0``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``alpha_deg, beta_deg, mach, Cm_alpha, Cn_beta, Cl_beta`` (one row per table row).
+    """
+    f = table.frame.sort_values(["mach", "beta_deg", "alpha_deg"]).reset_index(drop=True)
+    out = f[["alpha_deg", "beta_deg", "mach"]].copy()
+    out["Cm_alpha"] = _grad(f, "Cm", "alpha_deg", ["mach", "beta_deg"])
+    out["Cn_beta"] = _grad(f, "Cn", "beta_deg", ["mach", "alpha_deg"])
+    out["Cl_beta"] = _grad(f, "Cl", "beta_deg", ["mach", "alpha_deg"])
+    return out
+
+
+def _grad(f: pd.DataFrame, y: str, x: str, by: list[str]) -> np.ndarray:
+    res = np.full(len(f), np.nan)
+    for _, g in f.groupby(by, sort=False):
+        g = g.sort_values(x)
+        if len(g) < 2:
+            continue
+        xs = np.radians(g[x].to_numpy())
+        res[g.index.to_numpy()] = np.gradient(g[y].to_numpy(), xs,
+                                              edge_order=2 if len(g) > 2 else 1)
+    return res
+
+
+def derivatives_at(
+    mesh,
+    alpha: float,
+    beta: float = 0.0,
+    mach: float = np.inf,
+    step: float = math.radians(0.25),
+    **kwargs,
+) -> dict:
+    """``Cm_alpha``, ``Cn_beta``, ``Cl_beta`` (per rad) at one condition by central differences
+    of the solver (step ``step`` rad). ``kwargs`` go to :func:`aero.panel.coefficients`."""
+    step = validate.positive("step", step, "rad")
+    cp = panel.coefficients
+    am = cp(mesh, alpha - step, beta, mach, **kwargs)
+    ap = cp(mesh, alpha + step, beta, mach, **kwargs)
+    bm = cp(mesh, alpha, beta - step, mach, **kwargs)
+    bp = cp(mesh, alpha, beta + step, mach, **kwargs)
+    h = 2.0 * step
+    return {"Cm_alpha": (ap["Cm"] - am["Cm"]) / h, "Cn_beta": (bp["Cn"] - bm["Cn"]) / h,
+            "Cl_beta": (bp["Cl"] - bm["Cl"]) / h}
