@@ -1,0 +1,135 @@
+"""``aeroshell aero``: an aerodynamic database of a mesh file.
+
+Example::
+
+    aeroshell aero vehicle.stl --alpha=-30:60:1 --beta 0 --mach 5,10,20 --gamma 1.2 \\
+        --model modified-newtonian --moment-ref 3.0,0,0 --ref-area 78.54 --ref-length 10 \\
+        -o db.parquet
+
+Flags
+-----
+``MESH``            mesh file (STL, OBJ, PLY, GLB, OFF) in the body frame (m).
+``--alpha``         angles of attack, deg: ``START:STOP[:STEP]`` (inclusive) or ``a,b,c``.
+``--beta``          sideslip angles, deg (same forms). Default 0.
+``--mach``          Mach numbers, ``inf`` allowed (``5,10,inf``). Default ``inf``.
+``--gamma``         ratio of specific heats (default 1.29, cold CO2; see :mod:`aero.flow`).
+``--model``         newtonian | modified-newtonian | tangent-wedge.
+``--shadow``        occlusion | backface.  ``--base``  zero | vacuum | one-over-m2.
+``--moment-ref``    moment reference point x,y,z (m); default the mesh's (the nose).
+``--ref-area``      reference area (m^2); ``--ref-length`` reference length (m).
+``-o/--output``     write the table (``.csv`` or ``.parquet``, with metadata).
+``--json``          print ``{"reference", "meta", "rows"}`` as one JSON object on stdout
+                    (non-finite numbers as the strings ``"inf"``/``"nan"``).
+``--no-progress``   no progress bar (it is shown on stderr for sweeps of 2000+ conditions).
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+
+from aeroshell.commands import _args
+
+#: Sweeps with at least this many conditions show a progress bar.
+PROGRESS_MIN = 2000
+
+
+def add_parser(subparsers) -> None:
+    from aero import flow
+
+    p = subparsers.add_parser(
+        "aero", help="hypersonic panel aerodynamics of a mesh: a CL/CD/Cm database",
+        description="Newtonian-family panel aerodynamics of a mesh over alpha x beta x Mach.",
+    )
+    p.add_argument("mesh", metavar="MESH", help="mesh file in the body frame (m)")
+    p.add_argument("--alpha", default="-30:60:1",
+                   help="angles of attack, deg: START:STOP[:STEP] or a,b,c (default -30:60:1)")
+    p.add_argument("--beta", default="0", help="sideslip angles, deg (default 0)")
+    p.add_argument("--mach", default="inf", help="Mach numbers, e.g. 5,10,inf (default inf)")
+    p.add_argument("--gamma", type=float, default=flow.Gas().gamma,
+                   help=f"ratio of specific heats (default {flow.Gas().gamma:g}, cold CO2)")
+    p.add_argument("--gas-name", default=flow.Gas().name, help="gas label for the metadata")
+    p.add_argument("--model", default="modified-newtonian",
+                   help=f"pressure model: {', '.join(flow.MODELS)}")
+    p.add_argument("--shadow", default="occlusion", help="occlusion | backface")
+    p.add_argument("--base", default="zero", help="shadowed Cp: zero | vacuum | one-over-m2")
+    p.add_argument("--samples", type=int, default=4, help="occlusion rays per face: 1, 3, 4")
+    p.add_argument("--moment-ref", default=None, help="moment reference point x,y,z (m)")
+    p.add_argument("--ref-area", type=float, default=None, help="reference area (m^2)")
+    p.add_argument("--ref-length", type=float, default=None, help="reference length (m)")
+    p.add_argument("-o", "--output", default=None, help="output table, .csv or .parquet")
+    p.add_argument("--json", action="store_true", help="print the rows as JSON on stdout")
+    p.add_argument("--no-progress", action="store_true", help="never show a progress bar")
+    p.set_defaults(run=run)
+
+
+def _machs(text: str) -> np.ndarray:
+    out = []
+    for part in str(text).split(","):
+        part = part.strip()
+        if not part:
+            continue
+        if part.lower() in ("inf", "infinity"):
+            out.append(math.inf)
+        else:
+            out.extend(_args.floats(part, "--mach").tolist())
+    if not out:
+        raise ValueError("--mach must contain at least one value, got an empty list")
+    return np.array(out, dtype=float)
+
+
+def run(args) -> int:
+    from aero import flow, panel, table
+    from geometry import mesh as gmesh
+    from geometry import validate
+
+    alpha = _args.floats(args.alpha, "--alpha")
+    beta = _args.floats(args.beta, "--beta")
+    mach = _machs(args.mach)
+    gas = flow.Gas(name=args.gas_name, gamma=args.gamma)
+    flow.model_code(args.model)
+    validate.choice("--shadow", args.shadow, panel.SHADOWS)
+    validate.choice("--base", args.base, flow.BASES)
+    if args.output is not None and not str(args.output).lower().endswith((".csv", ".parquet")):
+        raise ValueError(f"--output must end in .csv or .parquet, got {args.output!r}")
+    if args.ref_area is not None:
+        validate.positive("--ref-area", args.ref_area, "m^2")
+    if args.ref_length is not None:
+        validate.positive("--ref-length", args.ref_length, "m")
+    point = _args.vector3(args.moment_ref, "--moment-ref") if args.moment_ref else None
+
+    body = gmesh.load(args.mesh)
+    ref = panel.reference_of(body)
+    ref = panel.Reference(
+        area=ref.area if args.ref_area is None else args.ref_area,
+        length=ref.length if args.ref_length is None else args.ref_length,
+        moment_point=ref.moment_point if point is None else tuple(point),
+    )
+    n = alpha.size * beta.size * mach.size
+    tab = table.build_table(
+        body, alpha, beta, mach, model=args.model, gas=gas, reference=ref,
+        shadow=args.shadow, base=args.base, samples=args.samples,
+        progress=(not args.no_progress) and n >= PROGRESS_MIN,
+    )
+    tab.meta["source"] = str(args.mesh)
+    if args.output:
+        tab.write(args.output)
+        print(f"wrote {len(tab)} rows to {args.output}", file=sys.stderr)
+    if args.json:
+        rows = [{k: _finite(v) for k, v in r.items()} for r in tab.frame.to_dict("records")]
+        _args.print_json({"reference": ref.as_dict(), "meta": tab.meta, "rows": rows})
+    elif not args.output:
+        with np.printoptions(linewidth=120):
+            print(tab.frame.to_string(index=False, float_format=lambda x: f"{x:.5g}"))
+    return 0
+
+
+def _finite(v):
+    v = float(v)
+    if math.isnan(v):
+        return "nan"
+    if math.isinf(v):
+        return "inf" if v > 0 else "-inf"
+    return v
