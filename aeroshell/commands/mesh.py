@@ -1,0 +1,181 @@
+"""``aeroshell mesh``: build, import, scale and export aeroshell meshes."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from aeroshell import cases
+from aeroshell.commands._args import print_json
+from geometry import mesh as gmesh
+from geometry import shapes
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "mesh", help="build or import a mesh and print its summary",
+        description="Build a parametric aeroshell mesh (or import one) and print its summary.",
+    )
+    kinds = p.add_subparsers(dest="kind", metavar="KIND", required=True)
+
+    def common(q: argparse.ArgumentParser) -> None:
+        q.add_argument("-o", "--output", help="write the mesh (.stl, .obj, .ply or .glb)")
+        q.add_argument("--max-edge", type=float, help="longest edge, m (resolution knob)")
+        q.add_argument("--faces", type=int, help="aim for about this many faces instead")
+        q.add_argument("--scale", type=float, default=1.0,
+                       help="photographic scale factor (lengths x s) [1]")
+        q.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+        q.set_defaults(run=run)
+
+    q = kinds.add_parser("sphere-cone", help="sphere-cone with toroidal shoulder and backshell")
+    q.add_argument("--diameter", type=float, default=10.0, help="base diameter D, m [10]")
+    q.add_argument("--half-angle", type=float, default=70.0, help="cone half-angle, deg [70]")
+    q.add_argument("--nose-radius", type=float, help="nose radius, m [D/4]")
+    q.add_argument("--shoulder-radius", type=float, default=0.0, help="shoulder radius, m [0]")
+    q.add_argument("--backshell-half-angle", type=float,
+                   default=shapes.PATHFINDER_BACKSHELL_HALF_ANGLE_DEG,
+                   help="backshell cone half-angle, deg [46.63, Pathfinder]")
+    q.add_argument("--backshell-top-ratio", type=float,
+                   default=shapes.PATHFINDER_BACKSHELL_TOP_RATIO,
+                   help="backshell closeout radius / (D/2) [0.275]")
+    common(q)
+
+    q = kinds.add_parser("ellipsled", help="ellipsled (ellipsoidal nose, cylinder, flat base)")
+    q.add_argument("--length", type=float, default=30.0, help="length, m [30]")
+    q.add_argument("--diameter", "--width", dest="width", type=float, default=10.0,
+                   help="width (diameter), m [10]")
+    q.add_argument("--height", type=float, help="height, m [= width]")
+    q.add_argument("--nose-fineness", type=float, default=1.0,
+                   help="nose length / half-width [1: hemisphere]")
+    common(q)
+
+    q = kinds.add_parser("tension-cone", help="sphere-cone with a tension-cone IAD, or the IAD alone")
+    q.add_argument("--diameter", type=float, default=30.0, help="deployed IAD diameter, m [30]")
+    q.add_argument("--body-diameter", type=float, default=10.0,
+                   help="rigid Pathfinder-like body diameter, m [10]")
+    q.add_argument("--attach-angle", type=float, default=60.0,
+                   help="shell half-angle at the attachment, deg [60]")
+    q.add_argument("--rim-angle", type=float, default=75.0,
+                   help="shell half-angle at the torus, deg [75]")
+    q.add_argument("--torus-ratio", type=float, default=0.04,
+                   help="torus minor radius / deployed diameter [0.04]")
+    q.add_argument("--alone", action="store_true", help="the IAD alone, without the rigid body")
+    common(q)
+
+    q = kinds.add_parser("case", help="every vehicle of a built-in case, into a folder")
+    q.add_argument("name", help=f"case name ({', '.join(cases.names())}) or a .toml file")
+    q.add_argument("--out-dir", default="meshes", help="folder for the meshes [meshes]")
+    q.add_argument("--format", default="stl", choices=["stl", "obj", "ply", "glb"])
+    q.add_argument("--json", action="store_true", help="print the summaries as one JSON object")
+    q.set_defaults(run=run_case)
+
+    q = kinds.add_parser("import", help="check, repair and summarise a user mesh")
+    q.add_argument("file", help="STL, OBJ, PLY, GLB or OFF file in the body frame")
+    q.add_argument("--no-repair", action="store_true",
+                   help="refuse any defect instead of repairing it")
+    common(q)
+
+
+def shape_from_args(args: argparse.Namespace):
+    """The shape dataclass that the arguments describe (validated)."""
+    if args.kind == "sphere-cone":
+        rn = args.nose_radius if args.nose_radius is not None else args.diameter / 4
+        return shapes.SphereCone(
+            diameter=args.diameter, half_angle_deg=args.half_angle, nose_radius=rn,
+            shoulder_radius=args.shoulder_radius,
+            backshell_half_angle_deg=args.backshell_half_angle,
+            backshell_top_ratio=args.backshell_top_ratio,
+        )
+    if args.kind == "ellipsled":
+        return shapes.Ellipsled(
+            length=args.length, width=args.width, height=args.height,
+            nose_fineness=args.nose_fineness,
+        )
+    if args.kind == "tension-cone":
+        vehicle = shapes.IADVehicle(
+            body=shapes.pathfinder_like(args.body_diameter), iad_diameter=args.diameter,
+            attach_angle_deg=args.attach_angle, rim_angle_deg=args.rim_angle,
+            torus_minor_ratio=args.torus_ratio,
+        )
+        return vehicle.iad if args.alone else vehicle
+    raise ValueError(f"unknown mesh kind {args.kind!r}")
+
+
+def run(args: argparse.Namespace) -> int:
+    scale = args.scale
+    if args.kind == "import":
+        mesh = gmesh.load(args.file, repair=not args.no_repair)
+        if scale != 1.0:
+            mesh = gmesh.scaled(mesh, scale)
+        shape = None
+    else:
+        shape = shape_from_args(args)
+        if scale != 1.0:
+            shape = shape.scaled(scale)
+        mesh = shapes.build(shape, max_edge=args.max_edge, target_faces=args.faces)
+    info = gmesh.summary(mesh)
+    if shape is not None and hasattr(shape, "properties"):
+        info["properties"] = shape.properties()
+    if args.output:
+        gmesh.export(mesh, args.output)
+        info["output"] = str(args.output)
+    if args.json:
+        print_json(info)
+    else:
+        print(format_summary(info, title=_title(args)))
+    return 0
+
+
+def run_case(args: argparse.Namespace) -> int:
+    case = cases.load(args.name)
+    out = Path(args.out_dir)
+    result = {}
+    for name, v in case.vehicles.items():
+        mesh = shapes.build(v.shape, max_edge=v.max_edge)
+        path = out / f"{name}.{args.format}"
+        gmesh.export(mesh, path)
+        info = gmesh.summary(mesh)
+        info["output"] = str(path)
+        result[name] = info
+        if not args.json:
+            print(format_summary(info, title=name))
+            print()
+    if args.json:
+        print_json(result)
+    return 0
+
+
+def _title(args: argparse.Namespace) -> str:
+    return args.file if args.kind == "import" else args.kind
+
+
+def format_summary(info: dict, title: str = "mesh") -> str:
+    """Human-readable summary (areas in m², volume in m³, lengths in m)."""
+    c = info["centroid"]
+    lines = [
+        f"{title}",
+        f"  faces          {info['faces']:>12,d}   watertight: {'yes' if info['watertight'] else 'NO'}",
+        f"  total area     {info['total_area']:>12.3f} m^2",
+    ]
+    for k, v in info["areas"].items():
+        lines.append(f"    {k:<12} {v:>12.3f} m^2")
+    lines += [
+        f"  volume         {info['volume']:>12.3f} m^3",
+        f"  projected area {info['projected_area']:>12.3f} m^2 (along x)",
+        f"  centroid       ({c[0]:.4f}, {c[1]:.4f}, {c[2]:.4f}) m",
+    ]
+    ref = info.get("reference") or {}
+    if ref:
+        lines.append(f"  reference      S = {ref['area']:.4f} m^2, L = {ref['length']:.4f} m")
+    for k, v in (info.get("properties") or {}).items():
+        lines.append(f"  {k:<26} {float(v):.6g}")
+    for r in info.get("repairs", []):
+        lines.append(f"  repaired: {r}")
+    if "output" in info:
+        lines.append(f"  written to {info['output']}")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(0)

@@ -1,0 +1,368 @@
+"""Meshes: build from profiles, tag regions, validate, import, export, scale, summarise.
+
+Every mesh aeroshell builds is a watertight ``trimesh.Trimesh`` in the body frame (nose at
+the origin, ``x`` aft along the axis, ``z`` up) with outward normals and three entries in
+``mesh.metadata``:
+
+``face_region``
+    int array, one code per face (index into ``region_names``).
+``region_names``
+    list of region names (``"nose"``, ``"forebody"``, ``"shoulder"``, ``"backshell"``, ...).
+``reference``
+    ``{"area": m², "length": m, "moment_point": [x, y, z] m}``.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from geometry import validate
+from geometry.files import atomic_path
+from geometry.profiles import Segment
+
+#: Export formats by file suffix.
+EXPORT_FORMATS = {".stl": "stl", ".obj": "obj", ".glb": "glb", ".ply": "ply"}
+
+#: Set True (tests do) to run the expensive checks on every mesh built.
+STRICT = os.environ.get("AEROSHELL_STRICT", "") not in ("", "0")
+
+
+def revolve(
+    segments: Sequence[Segment],
+    sections: int,
+    *,
+    closed_loop: bool = False,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
+    """Spin a meridian about the body ``x`` axis.
+
+    Parameters
+    ----------
+    segments
+        The profile, in order. Consecutive segments share end points. For a body
+        (``closed_loop=False``) the first and last points lie on the axis (``r = 0``),
+        and the profile runs from the nose aft so that normals come out outward.
+    sections
+        Number of sections around the axis (>= 8).
+    closed_loop
+        True for a ring (a profile that does not touch the axis and closes on itself).
+
+    Returns
+    -------
+    vertices, faces, face_region, region_names
+    """
+    sections = validate.integer("sections", sections, 8)
+    names: list[str] = []
+    pts: list[np.ndarray] = []
+    seg_code: list[int] = []  # region code of the quad strip starting at each profile point
+    for seg in segments:
+        if seg.region not in names:
+            names.append(seg.region)
+        code = names.index(seg.region)
+        p = np.asarray(seg.points, float)
+        start = 0 if not pts else 1  # shared end point
+        for i in range(start, len(p)):
+            pts.append(p[i])
+            seg_code.append(code)
+    prof = np.asarray(pts)
+    codes = np.asarray(seg_code[1:], dtype=np.int32)  # strip between point i and i+1 -> code of i+1
+    if closed_loop:
+        last = seg_code[-1]
+        if np.allclose(prof[0], prof[-1]):
+            prof = prof[:-1]
+            codes = codes[:-1]
+        codes = np.concatenate([codes, [last]])  # the strip that closes the loop
+    n = len(prof)
+    theta = np.linspace(0.0, 2.0 * math.pi, sections, endpoint=False)
+    on_axis = prof[:, 0] <= 1e-12
+    # vertex index of (profile point i, section j)
+    index = np.full((n, sections), -1, dtype=np.int64)
+    verts = []
+    k = 0
+    for i in range(n):
+        r, x = prof[i]
+        if on_axis[i]:
+            verts.append([x, 0.0, 0.0])
+            index[i, :] = k
+            k += 1
+        else:
+            ring = np.column_stack([np.full(sections, x), r * np.cos(theta), r * np.sin(theta)])
+            verts.extend(ring)
+            index[i, :] = k + np.arange(sections)
+            k += sections
+    faces = []
+    fcode = []
+    n_strips = n if closed_loop else n - 1
+    for i in range(n_strips):
+        i1 = (i + 1) % n
+        a = index[i]
+        b = index[i1]
+        a2 = np.roll(a, -1)
+        b2 = np.roll(b, -1)
+        c = codes[i]
+        # winding: with y = r cos, z = r sin and profile running aft and outward-first,
+        # (a, a2, b) gives an outward normal for the nose; checked by is_volume in tests.
+        if not on_axis[i]:
+            faces.append(np.column_stack([a, b, a2]))
+            fcode.append(np.full(sections, c))
+        if not on_axis[i1]:
+            faces.append(np.column_stack([a2, b, b2]))
+            fcode.append(np.full(sections, c))
+    f = np.vstack(faces)
+    fc = np.concatenate(fcode).astype(np.int32)
+    return np.asarray(verts, float), f, fc, names
+
+
+def from_profile(
+    segments: Sequence[Segment],
+    sections: int,
+    *,
+    reference: dict,
+    closed_loop: bool = False,
+    z_scale: float = 1.0,
+    shape: dict | None = None,
+) -> trimesh.Trimesh:
+    """Build a tagged, watertight mesh from a profile (see :func:`revolve`).
+
+    ``z_scale`` stretches ``z`` (height/width) to make an elliptical cross-section.
+    """
+    v, f, fc, names = revolve(segments, sections, closed_loop=closed_loop)
+    v[:, 2] *= z_scale
+    mesh = trimesh.Trimesh(vertices=v, faces=f, process=False)
+    if mesh.volume < 0:
+        mesh.invert()
+    mesh.metadata["face_region"] = fc
+    mesh.metadata["region_names"] = list(names)
+    mesh.metadata["reference"] = {
+        "area": float(reference["area"]),
+        "length": float(reference["length"]),
+        "moment_point": [float(c) for c in reference.get("moment_point", (0.0, 0.0, 0.0))],
+    }
+    if shape is not None:
+        mesh.metadata["shape"] = dict(shape)
+    if STRICT:
+        check(mesh)
+    return mesh
+
+
+def sections_for(radius: float, max_edge: float, minimum: int = 64) -> int:
+    """Sections around the axis so that the longest circumferential edge is <= ``max_edge``."""
+    return max(minimum, int(math.ceil(2.0 * math.pi * radius / max_edge)))
+
+
+# --------------------------------------------------------------------------- validation
+def problems(mesh: trimesh.Trimesh) -> list[str]:
+    """What is wrong with ``mesh`` as a closed body (empty list when it is fine)."""
+    out = []
+    if len(mesh.faces) == 0:
+        return ["mesh has no faces"]
+    if not np.all(np.isfinite(mesh.vertices)):
+        out.append("mesh has non-finite vertex coordinates")
+    n_degenerate = int(len(mesh.faces) - mesh.nondegenerate_faces().sum())
+    if n_degenerate:
+        out.append(f"{n_degenerate} degenerate (zero-area) faces")
+    if not mesh.is_watertight:
+        edges = mesh.edges_sorted
+        groups = trimesh.grouping.group_rows(edges, require_count=1)
+        out.append(f"mesh is not watertight ({len(groups)} open edges)")
+    elif not mesh.is_winding_consistent:
+        out.append("face winding is inconsistent (normals do not all point the same way)")
+    elif mesh.volume <= 0:
+        out.append(f"mesh is inverted (normals point inward: volume {mesh.volume:.6g} m^3)")
+    return out
+
+
+def check(mesh: trimesh.Trimesh) -> None:
+    """Raise ``ValueError`` if ``mesh`` is not a valid closed body with outward normals."""
+    issues = problems(mesh)
+    if issues:
+        raise ValueError("invalid mesh: " + "; ".join(issues))
+    fr = mesh.metadata.get("face_region")
+    if fr is not None and len(fr) != len(mesh.faces):
+        raise ValueError("invalid mesh: face_region has a different length than faces")
+
+
+def load(path: str | os.PathLike, *, repair: bool = True, scale: float = 1.0) -> trimesh.Trimesh:
+    """Import a user mesh (STL, OBJ, PLY, GLB, OFF) as a closed body in the body frame.
+
+    Parameters
+    ----------
+    path
+        The mesh file. It must already be in the body frame (nose at the origin, x aft).
+    repair
+        Repair what trimesh can (merge duplicate vertices, drop degenerate faces, fix
+        inconsistent or inverted winding, fill small holes). With ``repair=False`` any of
+        these problems is refused.
+    scale
+        Factor applied to the coordinates (e.g. 0.001 for a file in millimetres).
+
+    Returns
+    -------
+    The mesh, with ``metadata["repairs"]`` listing what was repaired, region ``"imported"``
+    on every face, and a reference area/length from its frontal projection (override them
+    where the vehicle has its own).
+
+    Raises
+    ------
+    FileNotFoundError, ValueError
+        With a message that says what is wrong.
+    """
+    p = Path(path)
+    if not p.exists():
+        raise FileNotFoundError(f"mesh file not found: {p}")
+    if p.is_dir():
+        raise ValueError(f"mesh file {p} is a folder, not a mesh file")
+    scale = validate.positive("scale", scale)
+    try:
+        loaded = trimesh.load(p, force="mesh", process=False)
+    except Exception as exc:  # trimesh raises many kinds
+        raise ValueError(f"cannot read mesh file {p}: {exc}") from None
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+        raise ValueError(f"cannot read mesh file {p}: no triangles found")
+    mesh = loaded
+    if not np.all(np.isfinite(mesh.vertices)):
+        raise ValueError(f"mesh file {p} has non-finite vertex coordinates")
+    repairs: list[str] = []
+    if scale != 1.0:
+        mesh.apply_scale(scale)
+    if repair:
+        nv = len(mesh.vertices)
+        mesh.merge_vertices()
+        if len(mesh.vertices) != nv:
+            repairs.append(f"merged {nv - len(mesh.vertices)} duplicate vertices")
+        keep = mesh.nondegenerate_faces()
+        if not keep.all():
+            mesh.update_faces(keep)
+            mesh.remove_unreferenced_vertices()
+            repairs.append(f"removed {int((~keep).sum())} degenerate faces")
+        if not mesh.is_watertight:
+            trimesh.repair.fill_holes(mesh)
+            if mesh.is_watertight:
+                repairs.append("filled holes")
+        if mesh.is_watertight and not mesh.is_winding_consistent:
+            trimesh.repair.fix_winding(mesh)
+            repairs.append("made face winding consistent")
+        if mesh.is_watertight and mesh.is_winding_consistent and mesh.volume < 0:
+            mesh.invert()
+            repairs.append("inverted the faces (normals pointed inward)")
+    issues = problems(mesh)
+    if issues:
+        hint = "" if repair else " (repair was off)"
+        raise ValueError(f"mesh file {p} is not a valid closed body{hint}: " + "; ".join(issues))
+    mesh.metadata = {
+        "face_region": np.zeros(len(mesh.faces), dtype=np.int32),
+        "region_names": ["imported"],
+        "reference": default_reference(mesh),
+        "repairs": repairs,
+        "source": str(p),
+    }
+    return mesh
+
+
+def default_reference(mesh: trimesh.Trimesh) -> dict:
+    """Reference values for a mesh without its own: frontal area (projection on the y-z
+    plane) and the equivalent diameter ``sqrt(4 S / pi)``, moment point at the origin."""
+    s = projected_area(mesh)
+    return {"area": s, "length": math.sqrt(4.0 * s / math.pi), "moment_point": [0.0, 0.0, 0.0]}
+
+
+# --------------------------------------------------------------------------- properties
+def face_regions(mesh: trimesh.Trimesh) -> np.ndarray:
+    """Region name of every face (``"untagged"`` when the mesh carries no tags)."""
+    names = mesh.metadata.get("region_names")
+    codes = mesh.metadata.get("face_region")
+    if names is None or codes is None or len(codes) != len(mesh.faces):
+        return np.full(len(mesh.faces), "untagged", dtype=object)
+    return np.asarray(names, dtype=object)[np.asarray(codes)]
+
+
+def region_areas(mesh: trimesh.Trimesh) -> dict[str, float]:
+    """Surface area (m²) of each region."""
+    regions = face_regions(mesh)
+    a = mesh.area_faces
+    names = mesh.metadata.get("region_names") or sorted(set(regions))
+    return {str(n): float(a[regions == n].sum()) for n in names}
+
+
+def projected_area(mesh: trimesh.Trimesh, direction: Sequence[float] = (1.0, 0.0, 0.0)) -> float:
+    """Area (m²) of the shadow of ``mesh`` on a plane normal to ``direction``.
+
+    Exact for any closed mesh (the union of the projected triangles).
+    """
+    d = np.asarray(direction, float)
+    d = d / np.linalg.norm(d)
+    try:
+        from trimesh.path.polygons import projected
+
+        poly = projected(mesh, normal=d, rpad=1e-9, precise=True)
+        if poly is not None and poly.area > 0:
+            return float(poly.area)
+    except Exception:  # shapely missing or degenerate: fall back
+        pass
+    # Fallback for closed bodies whose lines along d cross the surface twice.
+    return float(0.5 * np.abs(mesh.face_normals @ d) @ mesh.area_faces)
+
+
+def summary(mesh: trimesh.Trimesh) -> dict:
+    """Summary of a mesh: faces, watertight, areas (m²), volume (m³), projected area, centroid.
+
+    Keys: ``faces``, ``vertices``, ``watertight``, ``total_area``, ``areas`` (per region),
+    ``volume``, ``projected_area``, ``centroid`` (of the enclosed volume), ``bounds``,
+    ``reference`` and, for imported meshes, ``repairs``.
+    """
+    out = {
+        "faces": int(len(mesh.faces)),
+        "vertices": int(len(mesh.vertices)),
+        "watertight": bool(mesh.is_watertight),
+        "total_area": float(mesh.area),
+        "areas": region_areas(mesh),
+        "volume": float(mesh.volume),
+        "projected_area": projected_area(mesh),
+        "centroid": [float(c) for c in (mesh.center_mass if mesh.is_watertight else mesh.centroid)],
+        "bounds": np.asarray(mesh.bounds, float).tolist(),
+        "reference": mesh.metadata.get("reference"),
+    }
+    if "shape" in mesh.metadata:
+        out["shape"] = mesh.metadata["shape"]
+    if "repairs" in mesh.metadata:
+        out["repairs"] = list(mesh.metadata["repairs"])
+    for k, v in mesh.metadata.get("properties", {}).items():
+        out.setdefault("properties", {})[k] = v
+    return out
+
+
+def scaled(mesh: trimesh.Trimesh, factor: float) -> trimesh.Trimesh:
+    """Photographic scaling about the nose (origin): lengths × s, areas × s², volume × s³.
+
+    Region tags are kept; reference area and length scale with the mesh.
+    """
+    s = validate.positive("scale factor", factor)
+    out = mesh.copy()
+    out.apply_scale(s)
+    meta = dict(mesh.metadata)
+    ref = dict(meta.get("reference") or default_reference(mesh))
+    ref["area"] = float(ref["area"]) * s * s
+    ref["length"] = float(ref["length"]) * s
+    ref["moment_point"] = [float(c) * s for c in ref.get("moment_point", (0, 0, 0))]
+    meta["reference"] = ref
+    meta["scale_factor"] = float(meta.get("scale_factor", 1.0)) * s
+    out.metadata = meta
+    return out
+
+
+def export(mesh: trimesh.Trimesh, path: str | os.PathLike) -> Path:
+    """Write ``mesh`` to STL, OBJ, PLY or GLB (chosen by suffix) without partial files."""
+    p = Path(path)
+    fmt = EXPORT_FORMATS.get(p.suffix.lower())
+    if fmt is None:
+        raise ValueError(
+            f"output file {p.name!r} must end in one of {', '.join(EXPORT_FORMATS)}"
+        )
+    with atomic_path(p) as tmp:
+        mesh.export(tmp, file_type=fmt)
+    return p
