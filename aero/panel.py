@@ -423,6 +423,54 @@ def sweep(
     return res
 
 
+def loads(
+    mesh,
+    direction,
+    mach: float = np.inf,
+    model: str = "modified-newtonian",
+    gas: Gas = Gas(),  # noqa: B008
+    shadow: str = "occlusion",
+    base: str = "zero",
+    samples: int = 4,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Pressure force and moment per unit dynamic pressure for a freestream direction.
+
+    Parameters
+    ----------
+    direction
+        Freestream direction in body axes (3,), any length > 0 (normalised here).
+    Others as in :func:`surface_cp`.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        ``F/q`` (m^2) and its moment about the body origin ``M/q`` (m^3), body axes (the
+        force vector to draw; divide by ``S`` for ``(CA, CY, CN)``).
+    """
+    v = validate.finite_array("direction", direction)
+    if v.size != 3 or not np.linalg.norm(v) > 0.0:
+        raise ValueError("direction must be a non-zero 3-vector")
+    v = np.ascontiguousarray(v / np.linalg.norm(v))
+    validate.choice("shadow", shadow, SHADOWS)
+    validate.choice("base", base, flow.BASES)
+    flow.model_code(model)
+    m = flow.check_mach(mach)
+    prep = _prepared(mesh)
+    ptr, idx, frac = _occlusion_rows(mesh, v[None, :], shadow, samples)
+    cpb = flow.base_cp(m, gas.gamma, base)
+    if model == "tangent-wedge":
+        tab = flow.tangent_wedge_table(m, gas.gamma)[None, :]
+        s = kernels.table_sums(prep.normals, prep.an, prep.arn, v[None, :],
+                               np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64), tab,
+                               np.array([cpb]), ptr, idx, frac)[0]
+    else:
+        k = 2.0 if model == "newtonian" else flow.cp_max(m, gas.gamma)
+        imp, sh = kernels.newtonian_sums(prep.normals, prep.an, prep.arn, v[None, :],
+                                         ptr, idx, frac)
+        s = k * imp[0] + cpb * sh[0]
+    return -s[:3], -s[3:]
+
+
 def _batches(n: int, size: int = 64):
     for s in range(0, n, size):
         yield s, min(s + size, n)

@@ -1,0 +1,94 @@
+"""aero.kernels against the plain numpy implementation and direct per-face sums."""
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from aero import flow, kernels, numpy_ref
+
+
+def _random_faces(rng, nf):
+    n = rng.normal(size=(nf, 3))
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    area = rng.uniform(0.01, 1.0, nf)
+    r = rng.normal(size=(nf, 3))
+    an = n * area[:, None]
+    arn = np.cross(r, n) * area[:, None]
+    return n, an, arn
+
+
+def _random_occlusion(rng, nd, nf):
+    ptr = [0]
+    idx, frac = [], []
+    for _ in range(nd):
+        k = int(rng.integers(0, min(nf, 20)))
+        i = rng.choice(nf, size=k, replace=False)
+        idx.append(i)
+        frac.append(rng.choice([0.25, 0.5, 0.75, 1.0], size=k))
+        ptr.append(ptr[-1] + k)
+    return (np.array(ptr, dtype=np.int64), np.concatenate(idx).astype(np.int64),
+            np.concatenate(frac).astype(float))
+
+
+@given(seed=st.integers(0, 2**31), nf=st.integers(1, 5000), nd=st.integers(1, 12))
+@settings(max_examples=25, deadline=None)
+def test_newtonian_kernel_equals_numpy(seed, nf, nd):
+    rng = np.random.default_rng(seed)
+    n, an, arn = _random_faces(rng, nf)
+    dirs = flow.freestream_directions(rng.uniform(-3, 3, nd), rng.uniform(-1.5, 1.5, nd))
+    occ = _random_occlusion(rng, nd, nf)
+    ki, ks = kernels.newtonian_sums(n, an, arn, dirs, *occ)
+    ni, ns = numpy_ref.newtonian_sums(n, an, arn, dirs, *occ)
+    scale = np.abs(an).sum() + np.abs(arn).sum()
+    np.testing.assert_allclose(ki, ni, atol=1e-11 * scale)
+    np.testing.assert_allclose(ks, ns, atol=1e-11 * scale)
+
+
+def test_newtonian_kernel_explicit_loop():
+    rng = np.random.default_rng(1)
+    n, an, arn = _random_faces(rng, 300)
+    v = flow.freestream_directions([0.4], [0.1])
+    ptr = np.array([0, 2], dtype=np.int64)
+    idx = np.array([3, 7], dtype=np.int64)
+    frac = np.array([0.5, 1.0])
+    imp, sh = kernels.newtonian_sums(n, an, arn, v, ptr, idx, frac)
+    exp_i = np.zeros(6)
+    exp_s = np.zeros(6)
+    hidden = {3: 0.5, 7: 1.0}
+    for i in range(300):
+        c = n[i] @ v[0]
+        g = np.concatenate([an[i], arn[i]])
+        if c < 0:
+            h = hidden.get(i, 0.0)
+            exp_i += (1 - h) * c * c * g
+            exp_s += h * g
+        else:
+            exp_s += g
+    np.testing.assert_allclose(imp[0], exp_i, atol=1e-12)
+    np.testing.assert_allclose(sh[0], exp_s, atol=1e-12)
+
+
+@given(seed=st.integers(0, 2**31), nf=st.integers(1, 3000))
+@settings(max_examples=15, deadline=None)
+def test_table_kernel_reproduces_modified_newtonian(seed, nf):
+    """A table holding Cp_max min(c,0)^2 plus a constant shadow value gives the same sums."""
+    rng = np.random.default_rng(seed)
+    n, an, arn = _random_faces(rng, nf)
+    dirs = flow.freestream_directions(rng.uniform(-3, 3, 4), rng.uniform(-1, 1, 4))
+    occ = _random_occlusion(rng, 4, nf)
+    cpm, cpb = 1.8, -0.02
+    c = np.linspace(-1, 1, 20001)
+    tab = np.where(c < 0, cpm * c * c, cpb)[None, :]
+    cond = np.arange(4, dtype=np.int64)
+    out = kernels.table_sums(n, an, arn, dirs, cond, np.zeros(4, dtype=np.int64), tab,
+                             np.full(4, cpb), *occ)
+    imp, sh = kernels.newtonian_sums(n, an, arn, dirs, *occ)
+    scale = np.abs(an).sum() + np.abs(arn).sum()
+    np.testing.assert_allclose(out, cpm * imp + cpb * sh, atol=2e-6 * scale)
+
+
+def test_face_cp_table_interpolates_linearly():
+    tab = np.linspace(-1, 1, 5)[None, :] * 2.0  # Cp = 2c
+    n = np.array([[1.0, 0, 0], [0.6, 0.8, 0], [-0.28, 0.96, 0]])
+    cp = kernels.face_cp_table(n, np.array([1.0, 0, 0]), tab, 0)
+    np.testing.assert_allclose(cp, 2 * n[:, 0], atol=1e-12)
