@@ -9,7 +9,8 @@ Example::
 Flags
 -----
 ``MESH``            mesh file (STL, OBJ, PLY, GLB, OFF) in the body frame (m).
-``--alpha``         angles of attack, deg: ``START:STOP[:STEP]`` (inclusive) or ``a,b,c``.
+``--alpha``         angles of attack, deg: ``START:STOP[:STEP]`` (inclusive) or ``a,b,c``;
+                    a negative first value needs the ``=`` form: ``--alpha=-30:60:1``.
 ``--beta``          sideslip angles, deg (same forms). Default 0.
 ``--mach``          Mach numbers, ``inf`` allowed (``5,10,inf``). Default ``inf``.
 ``--gamma``         ratio of specific heats (default 1.29, cold CO2; see :mod:`aero.flow`).

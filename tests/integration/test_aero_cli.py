@@ -1,0 +1,110 @@
+"""``aeroshell aero``: files, JSON, progress, one-line errors with exit status 2."""
+
+import importlib
+import json
+
+import pytest
+
+from aero import table
+from aeroshell import cli
+
+
+@pytest.fixture(autouse=True)
+def _only_available_commands(monkeypatch):
+    avail = []
+    for name in cli.COMMANDS:
+        try:
+            importlib.import_module(f"aeroshell.commands.{name}")
+            avail.append(name)
+        except ImportError:
+            pass
+    assert "aero" in avail
+    monkeypatch.setattr(cli, "COMMANDS", avail)
+
+
+@pytest.fixture(scope="module")
+def stl(tmp_path_factory):
+    from geometry import shapes
+
+    p = tmp_path_factory.mktemp("mesh") / "sc.stl"
+    shapes.pathfinder_like(10.0).build(max_edge=0.4).export(p)
+    return p
+
+
+def test_issue_example_writes_parquet(stl, tmp_path, capsys):
+    out = tmp_path / "db.parquet"
+    rc = cli.main(["aero", str(stl), "--alpha=-30:60:1", "--beta", "0", "--mach", "5,10,20",
+                   "--gamma", "1.2", "--model", "modified-newtonian", "--moment-ref", "3.0,0,0",
+                   "--ref-area", "78.54", "--ref-length", "10", "-o", str(out)])
+    assert rc == 0
+    t = table.read_table(out)
+    assert len(t) == 91 * 3
+    assert t.reference.area == 78.54 and t.reference.moment_point == (3.0, 0.0, 0.0)
+    assert t.meta["gas"]["gamma"] == 1.2 and t.meta["model"] == "modified-newtonian"
+    r = t.frame[(t.frame.alpha_deg == -19.0) & (t.frame.mach == 10.0)].iloc[0]
+    assert r.CL > 0 and 0.28 < r.LD < 0.31
+
+
+def test_json_rows(stl, capsys):
+    rc = cli.main(["aero", str(stl), "--alpha=-19.3,0", "--mach", "10,inf", "--json"])
+    assert rc == 0
+    obj = json.loads(capsys.readouterr().out)
+    assert len(obj["rows"]) == 4
+    assert {"alpha_deg", "beta_deg", "mach", "CL", "LD", "Cm"} <= set(obj["rows"][0])
+    assert obj["rows"][2]["mach"] == "inf"
+    assert obj["rows"][0]["LD"] == pytest.approx(0.300, abs=0.003)
+    assert obj["meta"]["mesh_hash"]
+
+
+def test_csv_and_plain_output(stl, tmp_path, capsys):
+    rc = cli.main(["aero", str(stl), "--alpha", "0:10:5", "-o", str(tmp_path / "d.csv")])
+    assert rc == 0 and len(table.read_table(tmp_path / "d.csv")) == 3
+    rc = cli.main(["aero", str(stl), "--alpha", "5", "--model", "tangent-wedge", "--mach", "8"])
+    out = capsys.readouterr().out
+    assert rc == 0 and "alpha_deg" in out and "LD" in out
+
+
+def test_progress_bar_on_long_sweep(stl, tmp_path, capsys):
+    argv = ["aero", str(stl), "--alpha=-30:60:0.5", "--beta=-5:5:0.5",
+            "-o", str(tmp_path / "big.parquet")]
+    assert cli.main(argv) == 0
+    assert "aero:" in capsys.readouterr().err  # tqdm line
+    assert cli.main([*argv, "--no-progress"]) == 0
+    assert "aero:" not in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["--alpha", "5:0"], "--alpha range '5:0' is empty"),
+        (["--alpha", "nan"], "--alpha must be finite"),
+        (["--mach", "0.5"], "mach must be >= 1"),
+        (["--ref-area", "0"], "--ref-area must be > 0"),
+        (["--ref-length", "-2"], "--ref-length must be > 0"),
+        (["--model", "cfd"], "model must be one of"),
+        (["--moment-ref", "1,2"], "--moment-ref must be three numbers"),
+        (["-o", "out.xlsx"], "--output must end in .csv or .parquet"),
+        (["--gamma", "0.9"], "gamma must be in"),
+    ],
+)
+def test_bad_input_one_line_exit_2(stl, tmp_path, capsys, argv, match):
+    rc = cli.main(["aero", str(stl), *argv])
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert err.count("\n") == 1 and match in err
+
+
+def test_unreadable_and_missing_mesh(tmp_path, capsys):
+    bad = tmp_path / "junk.stl"
+    bad.write_bytes(b"this is not a mesh")
+    assert cli.main(["aero", str(bad), "-o", str(tmp_path / "x.csv")]) == 2
+    assert "mesh" in capsys.readouterr().err
+    assert not (tmp_path / "x.csv").exists()
+    assert cli.main(["aero", str(tmp_path / "none.stl")]) == 2
+    assert "not found" in capsys.readouterr().err
+
+
+def test_low_mach_warns_but_runs(stl, capsys):
+    with pytest.warns(UserWarning, match="below 5"):
+        rc = cli.main(["aero", str(stl), "--alpha", "0", "--mach", "3"])
+    assert rc == 0
