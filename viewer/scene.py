@@ -1,0 +1,902 @@
+"""Browser scenes of entry vehicles: Cp colours, flow, forces, body axes and CG trim lines.
+
+A scene is a list of meshcat commands built from one or more :class:`VehicleView` (a mesh at a
+flight condition with its aerodynamics and, optionally, a CG trim line). The same commands go
+to a self-contained HTML page (:func:`write_html`) or to a live loopback server
+(:func:`serve`).
+
+Everything is drawn in the body frame of each vehicle (nose at the origin, ``x`` aft, ``z`` up),
+seen from its left side (from ``-y``), so the flow comes from the left; several vehicles are
+laid out side by side along ``x``. The colours of the vehicle are the Newtonian pressure
+coefficient of each face, unlit (flat, so that the colour is the value on the colour bar).
+
+The viewer only reads meshes, aerodynamic results and trim lines; nothing imports it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from geometry import validate
+from viewer import _meshcat as mc
+from viewer import colours
+from viewer.decimate import DisplayMesh, display_mesh
+
+__all__ = [
+    "SceneSummary",
+    "TrimLine",
+    "VehicleView",
+    "build_scene",
+    "scene_commands",
+    "vehicle_view",
+    "write_html",
+]
+
+#: Default largest face count sent to the browser per vehicle (display only).
+DEFAULT_MAX_FACES = 40_000
+
+_AXIS_RGB = {"x": (0.85, 0.1, 0.1), "y": (0.1, 0.6, 0.1), "z": (0.1, 0.25, 0.9)}
+_FLOW_RGB = (0.15, 0.45, 0.85)
+_LIFT_RGB = (0.0, 0.55, 0.25)
+_DRAG_RGB = (0.8, 0.4, 0.0)
+_RESULTANT_RGB = (0.1, 0.1, 0.1)
+_CG_RGB = (0.0, 0.0, 0.0)
+_MRP_RGB = (0.45, 0.0, 0.6)
+
+
+# --------------------------------------------------------------------------- data
+
+
+@dataclass(frozen=True)
+class TrimLine:
+    """CG locations that trim a vehicle at one angle of attack, with their stability.
+
+    Attributes
+    ----------
+    points : (n, 2) or (n, 3) float array, m
+        CG positions ``(x, z)`` (or ``(x, y, z)``) in the body frame, in order along the line.
+    cm_alpha : (n,) float array, 1/rad
+        Pitch stability derivative dCm/dalpha about each CG position.
+    alpha_deg : float
+        The trim angle of attack the line is for.
+    stable : (n,) bool array, optional
+        Static stability flag; ``cm_alpha < 0`` when omitted.
+    """
+
+    points: np.ndarray
+    cm_alpha: np.ndarray
+    alpha_deg: float
+    stable: np.ndarray | None = None
+
+    def xyz(self) -> np.ndarray:
+        """The points as ``(n, 3)`` with ``y = 0`` when given as ``(x, z)``."""
+        p = np.asarray(self.points, dtype=float)
+        if p.ndim != 2 or p.shape[1] not in (2, 3) or len(p) < 2:
+            raise ValueError(f"trim line points must be (n, 2) or (n, 3) with n >= 2, got "
+                             f"shape {p.shape}")
+        if p.shape[1] == 2:
+            p = np.column_stack([p[:, 0], np.zeros(len(p)), p[:, 1]])
+        return p
+
+    def is_stable(self) -> np.ndarray:
+        """Boolean stability flag of each point."""
+        if self.stable is not None:
+            return np.asarray(self.stable, dtype=bool)
+        return np.asarray(self.cm_alpha, dtype=float) < 0.0
+
+
+@dataclass
+class VehicleView:
+    """A vehicle at one flight condition, ready to draw.
+
+    Build it with :func:`vehicle_view`, or fill it directly (e.g. from stored results).
+
+    Attributes
+    ----------
+    mesh : trimesh.Trimesh
+        Full-resolution surface (body frame, m).
+    cp : (n_faces,) float array
+        Pressure coefficient of each face.
+    coefficients : dict
+        ``CA, CY, CN, CD, CL, Cl, Cm, Cn, LD`` at the condition (``aero.panel.coefficients``).
+    alpha_deg, beta_deg, mach : float
+        The flight condition (deg, deg, -).
+    reference_length : float
+        Reference length L (m) of the moment coefficients.
+    moment_point : (3,) float array
+        Moment reference point (m, body frame).
+    label : str
+        Name shown above the vehicle.
+    trim : TrimLine, optional
+        CG trim line to draw.
+    cg : (3,) float array, optional
+        CG marker position (m); defaults to the trim-line point nearest the centroid.
+    model : str
+        Name of the aerodynamic model (shown in the legend).
+    """
+
+    mesh: object
+    cp: np.ndarray
+    coefficients: dict
+    alpha_deg: float
+    beta_deg: float = 0.0
+    mach: float = math.inf
+    reference_length: float = 1.0
+    moment_point: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    label: str = "vehicle"
+    trim: TrimLine | None = None
+    cg: np.ndarray | None = None
+    model: str = "modified-newtonian"
+
+    def freestream(self) -> np.ndarray:
+        """Unit vector of the air velocity relative to the body (README convention)."""
+        a, b = math.radians(self.alpha_deg), math.radians(self.beta_deg)
+        return np.array([math.cos(a) * math.cos(b), -math.sin(b), math.sin(a) * math.cos(b)])
+
+    def force(self) -> np.ndarray:
+        """Body-axis force coefficient vector ``(CA, CY, CN)``."""
+        c = self.coefficients
+        return np.array([float(c["CA"]), float(c.get("CY", 0.0)), float(c["CN"])])
+
+    def line_of_action_point(self) -> np.ndarray:
+        """The point of the resultant's line of action nearest the moment point (m)."""
+        c = self.coefficients
+        f = self.force()
+        moment = self.reference_length * np.array(
+            [-float(c.get("Cl", 0.0)), float(c["Cm"]), -float(c.get("Cn", 0.0))])
+        ff = float(f @ f)
+        if ff <= 0.0:
+            return np.asarray(self.moment_point, dtype=float)
+        return np.asarray(self.moment_point, dtype=float) + np.cross(f, moment) / ff
+
+    def cg_point(self) -> np.ndarray | None:
+        """The CG marker: ``cg`` if given, else the trim-line point nearest the centroid."""
+        if self.cg is not None:
+            cg = np.asarray(self.cg, dtype=float).ravel()
+            if cg.size == 2:
+                cg = np.array([cg[0], 0.0, cg[1]])
+            return cg
+        if self.trim is None:
+            return None
+        pts = self.trim.xyz()
+        centre = _centroid(self.mesh)
+        return _nearest_on_polyline(pts, centre)
+
+
+@dataclass(frozen=True)
+class SceneSummary:
+    """What a scene contains, for printing.
+
+    Attributes
+    ----------
+    commands : list of dict
+        meshcat commands (lowered).
+    cp_range : (float, float)
+        Range of the Cp colour bar.
+    messages : list of str
+        One line per vehicle (condition, coefficients, faces drawn / decimation).
+    """
+
+    commands: list
+    cp_range: tuple[float, float]
+    messages: list[str]
+    overlay_html: str = ""
+
+
+# --------------------------------------------------------------------------- building views
+
+
+def vehicle_view(mesh, alpha_deg: float, beta_deg: float = 0.0, mach: float = math.inf, *,
+                 model: str = "modified-newtonian", label: str | None = None,
+                 trim: TrimLine | str | None = "auto", cg=None, gas=None) -> VehicleView:
+    """Compute Cp, coefficients and (by default) the trim line of a mesh at a condition.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        Vehicle surface in the body frame (m); its ``metadata["reference"]`` gives S, L and the
+        moment point when present.
+    alpha_deg, beta_deg : float
+        Angle of attack and sideslip (deg).
+    mach : float
+        Freestream Mach number (``inf`` for the Newtonian limit).
+    model : str
+        Aerodynamic model passed to :mod:`aero.panel`.
+    label : str, optional
+        Name shown above the vehicle (default: the mesh's ``metadata["name"]`` or "vehicle").
+    trim : TrimLine, "auto" or None
+        ``"auto"`` computes the CG trim line for ``alpha_deg`` (trim at this α); None draws none.
+    cg : (x, z) or (x, y, z), optional
+        CG marker position (m).
+    gas : aero.flow.Gas, optional
+        Gas model (default: the aero package's default).
+    """
+    from aero import panel
+
+    alpha_deg = check_alpha(alpha_deg)
+    beta_deg = validate.in_range("beta_deg", beta_deg, -90.0, 90.0, "deg")
+    mach = _check_mach(mach)
+    kw = {} if gas is None else {"gas": gas}
+    a, b = math.radians(alpha_deg), math.radians(beta_deg)
+    ref = panel.reference_of(mesh)
+    cp = np.asarray(panel.surface_cp(mesh, a, beta=b, mach=mach, model=model, **kw), dtype=float)
+    coeffs = dict(panel.coefficients(mesh, a, b, mach, model, reference=ref, **kw))
+    name = label or str(getattr(mesh, "metadata", {}).get("name", "") or "vehicle")
+    view = VehicleView(
+        mesh=mesh, cp=cp, coefficients=coeffs, alpha_deg=alpha_deg, beta_deg=beta_deg,
+        mach=mach, reference_length=float(ref.length),
+        moment_point=np.asarray(ref.moment_point, dtype=float), label=name, model=model,
+        cg=None if cg is None else np.asarray(cg, dtype=float),
+    )
+    if isinstance(trim, TrimLine):
+        view.trim = trim
+    elif trim == "auto":
+        view.trim = trim_line(view, gas=gas)
+    elif trim is not None:
+        raise ValueError(f"trim must be a TrimLine, 'auto' or None; got {trim!r}")
+    return view
+
+
+#: Range of angle of attack the viewer accepts (deg): the panel model's validity range.
+ALPHA_RANGE_DEG = (-180.0, 180.0)
+
+
+def check_alpha(alpha_deg: float) -> float:
+    """Validate an angle of attack (deg) against what the aerodynamic model supports."""
+    lo, hi = ALPHA_RANGE_DEG
+    try:
+        from aero import panel
+
+        lo, hi = getattr(panel, "ALPHA_RANGE_DEG", (lo, hi))
+    except ImportError:  # pragma: no cover
+        pass
+    return validate.in_range("alpha_deg", alpha_deg, lo, hi, "deg")
+
+
+def _check_mach(mach: float) -> float:
+    from aero import flow
+
+    return flow.check_mach(mach, "mach", warn=False)
+
+
+def trim_line(view: VehicleView, *, gas=None, n_points: int = 61) -> TrimLine:
+    """The CG trim line of ``view`` at its angle of attack, with Cm_alpha along it.
+
+    Uses ``aero.trim`` when available; otherwise the line of action of the resultant force
+    (every CG on it gives Cm = 0), clipped to the vehicle's x-z extent, with
+    Cm_alpha(p) = dCm0/dalpha + ((z0 - z) dCA/dalpha - (x0 - x) dCN/dalpha) / L
+    from central differences of the panel coefficients (step 0.5 deg).
+    """
+    try:
+        from aero import trim as aero_trim
+    except ImportError:
+        aero_trim = None
+    if aero_trim is not None and hasattr(aero_trim, "trim_line"):
+        return _from_aero_trim(aero_trim, view, gas=gas)
+    from aero import panel
+
+    kw = {} if gas is None else {"gas": gas}
+    ref = panel.reference_of(view.mesh)
+    a, b = math.radians(view.alpha_deg), math.radians(view.beta_deg)
+    h = math.radians(0.5)
+    up = panel.coefficients(view.mesh, a + h, b, view.mach, view.model, reference=ref, **kw)
+    dn = panel.coefficients(view.mesh, a - h, b, view.mach, view.model, reference=ref, **kw)
+    d_ca = (float(up["CA"]) - float(dn["CA"])) / (2 * h)
+    d_cn = (float(up["CN"]) - float(dn["CN"])) / (2 * h)
+    d_cm = (float(up["Cm"]) - float(dn["Cm"])) / (2 * h)
+    p0 = view.line_of_action_point()
+    f = view.force()
+    d = np.array([f[0], 0.0, f[2]])
+    if np.linalg.norm(d) == 0:
+        raise ValueError("no aerodynamic force at this condition: no trim line")
+    d /= np.linalg.norm(d)
+    lo, hi = np.asarray(view.mesh.bounds, dtype=float)
+    t_lo, t_hi = -np.inf, np.inf
+    for k in (0, 2):
+        if abs(d[k]) < 1e-12:
+            if not lo[k] <= p0[k] <= hi[k]:
+                raise ValueError("the trim line does not cross the vehicle")
+            continue
+        t1, t2 = (lo[k] - p0[k]) / d[k], (hi[k] - p0[k]) / d[k]
+        t_lo, t_hi = max(t_lo, min(t1, t2)), min(t_hi, max(t1, t2))
+    if not t_hi > t_lo:
+        raise ValueError(f"the trim line at alpha_deg={view.alpha_deg:g} does not cross the "
+                         "vehicle's bounding box")
+    t = np.linspace(t_lo, t_hi, n_points)
+    pts = p0[None, :] + t[:, None] * d[None, :]
+    pts[:, 1] = 0.0
+    mp = np.asarray(view.moment_point, dtype=float)
+    cm_alpha = d_cm + ((mp[2] - pts[:, 2]) * d_ca - (mp[0] - pts[:, 0]) * d_cn) / float(ref.length)
+    return TrimLine(points=pts[:, [0, 2]], cm_alpha=cm_alpha, alpha_deg=view.alpha_deg)
+
+
+def _from_aero_trim(aero_trim, view: VehicleView, *, gas=None) -> TrimLine:
+    kw = {} if gas is None else {"gas": gas}
+    res = aero_trim.trim_line(view.mesh, math.radians(view.alpha_deg), mach=view.mach,
+                              model=view.model, **kw)
+    pts = np.asarray(getattr(res, "points", None) if not isinstance(res, dict) else res["points"])
+    get = (lambda k: res[k]) if isinstance(res, dict) else (lambda k: getattr(res, k))
+    cm = np.asarray(get("cm_alpha"), dtype=float)
+    try:
+        stable = np.asarray(get("stable"), dtype=bool)
+    except (KeyError, AttributeError):
+        stable = None
+    return TrimLine(points=pts, cm_alpha=cm, alpha_deg=view.alpha_deg, stable=stable)
+
+
+# --------------------------------------------------------------------------- drawing
+
+#: Direction from the scene towards the camera (display frame: flow along +x, lift +z):
+#: from the vehicles' left, ahead of them and a little below, so that the windward
+#: (pressure) side of each vehicle is in view.
+VIEW_DIRECTION = np.array([-0.38, -1.0, -0.1]) / np.linalg.norm([-0.38, -1.0, -0.1])
+
+
+def wind_rotation(alpha_deg: float, beta_deg: float = 0.0) -> np.ndarray:
+    """Rotation from body axes to the display (wind) frame, 3 x 3.
+
+    Its rows are the freestream direction ``v``, the side direction ``l x v`` and the lift
+    direction ``l = (-sin a, 0, cos a)`` (README conventions), so that in the display frame
+    the flow runs along ``+x`` and lift points up (``+z``).
+    """
+    a, b = math.radians(alpha_deg), math.radians(beta_deg)
+    v = np.array([math.cos(a) * math.cos(b), -math.sin(b), math.sin(a) * math.cos(b)])
+    lift = np.array([-math.sin(a), 0.0, math.cos(a)])
+    return np.vstack([v, np.cross(lift, v), lift])
+
+
+@dataclass
+class _Placed:
+    """One view and where it is drawn (display frame, m)."""
+
+    view: VehicleView
+    rotation: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+    offset: float = 0.0
+
+
+def _place(view: VehicleView) -> _Placed:
+    R = wind_rotation(view.alpha_deg, view.beta_deg)
+    verts = np.asarray(view.mesh.vertices, dtype=float) @ R.T
+    lo, hi = verts.min(axis=0), verts.max(axis=0)
+    L = float(view.reference_length)
+    # Room for the freestream arrow ahead of the body and the force vectors.
+    lo = np.minimum(lo, [lo[0] - 0.8 * L, lo[1], lo[2]])
+    anchor = view.cg_point()
+    if anchor is None:
+        anchor = view.line_of_action_point()
+    f = view.force()
+    if np.linalg.norm(f) > 0:
+        tip = R @ (anchor + _vector_length(view) * f / np.linalg.norm(f))
+        lo, hi = np.minimum(lo, tip - 0.1 * L), np.maximum(hi, tip + 0.1 * L)
+    return _Placed(view, R, lo, hi)
+
+
+def _vector_length(view: VehicleView) -> float:
+    """Drawn length of the resultant force vector (m)."""
+    size = float(np.max(np.ptp(np.asarray(view.mesh.vertices), axis=0)))
+    return 0.55 * max(float(view.reference_length), 0.4 * size)
+
+
+def scene_commands(views: Sequence[VehicleView], *, max_faces: int = DEFAULT_MAX_FACES,
+                   cp_range: tuple[float, float] | None = None, root: str = "/aeroshell",
+                   ) -> SceneSummary:
+    """meshcat commands drawing ``views`` side by side (see the module docstring).
+
+    Each vehicle is drawn in its wind frame: the flow comes from the left (``+x`` display)
+    and lift points up, so a trimmed vehicle appears at its trim attitude; its body axes
+    show how it is pitched. Everything attached to the body (surface, axes, moment point,
+    trim line, CG) is drawn in body axes under a rotation node.
+
+    Parameters
+    ----------
+    views : sequence of VehicleView
+    max_faces : int
+        Largest face count drawn per vehicle; larger meshes are decimated for display.
+    cp_range : (low, high), optional
+        Cp colour-bar range; default: from min(0, smallest Cp) to the largest Cp over all
+        views (one colour bar for all vehicles, so that they compare).
+    """
+    views = list(views)
+    if not views:
+        raise ValueError("views must contain at least one vehicle")
+    max_faces = validate.integer("max_faces", max_faces, 100)
+    if cp_range is None:
+        hi = max(float(np.max(v.cp)) for v in views)
+        lo = min(0.0, min(float(np.min(v.cp)) for v in views))
+        cp_range = (lo, hi if hi > lo else lo + 1.0)
+    cp_range = (float(cp_range[0]), float(cp_range[1]))
+    if not cp_range[1] > cp_range[0]:
+        raise ValueError(f"cp_range must be (low, high) with high > low, got {cp_range}")
+
+    placed = [_place(v) for v in views]
+    scale = max(float(v.reference_length) for v in views)
+    x = 0.0
+    for p in placed:
+        p.offset = x - p.lo[0]
+        x += (p.hi[0] - p.lo[0]) + 0.6 * scale
+    total_lo = np.min([p.lo + [p.offset, 0, 0] for p in placed], axis=0)
+    total_hi = np.max([p.hi + [p.offset, 0, 0] for p in placed], axis=0)
+    width = total_hi[0] - total_lo[0]
+    height = total_hi[2] - total_lo[2]
+    text = max(0.06 * scale, 0.024 * max(width, 1.5 * height))  # label height, m
+
+    cm_lows = [float(np.min(v.trim.cm_alpha)) for v in views if v.trim is not None]
+    cm_range = (min(cm_lows + [-1e-3]), 0.0)
+    cmds = _stage()
+    messages = []
+    for i, p in enumerate(placed):
+        group = f"{root}/{i}-{_slug(p.view.label)}"
+        draw, msg = _vehicle_commands(group, p, max_faces, cp_range, cm_range, text)
+        cmds += draw
+        cmds.append(mc.set_transform(group, _translation([p.offset, 0.0, 0.0])))
+        messages.append(msg)
+    top = total_hi[2] + 3.5 * text  # titles sit above the bodies
+
+    # Legends to the right of the layout, as tall as the layout.
+    z_lo, z_hi = total_lo[2], max(total_hi[2], total_lo[2] + scale)
+    start = np.array([total_hi[0] + 0.1 * scale, 0.0, 0.5 * (z_lo + z_hi)])
+    legend_cmds, legend_pts = _legends(f"{root}/legend", views, cp_range, cm_range, start,
+                                       z_hi - z_lo, text)
+    cmds += legend_cmds
+    # Everything drawn, as points: the vehicles' boxes, the titles and the legends.
+    pts = [np.array([x, y, z]) for x in (total_lo[0], total_hi[0])
+           for y in (total_lo[1], total_hi[1]) for z in (total_lo[2], top)]
+    pts = np.vstack(pts + legend_pts)
+    centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+    centre[1] = 0.0
+    cmds.append(mc.set_transform(root, _translation(-centre)))
+    cmds += _camera(pts - centre)
+    overlay = _overlay(views, cp_range)
+    return SceneSummary(cmds, cp_range, messages, overlay)
+
+
+def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_range,
+                      text: float) -> tuple[list, str]:
+    view, R = placed.view, placed.rotation
+    body = f"{group}/body"
+    rot = np.eye(4)
+    rot[:3, :3] = R
+    cmds = [mc.set_transform(body, rot)]
+    mesh = view.mesh
+    cp = np.asarray(view.cp, dtype=float)
+    faces = np.asarray(mesh.faces)
+    if cp.shape != (len(faces),):
+        raise ValueError(f"cp must have one value per face ({len(faces)}), got shape {cp.shape}")
+    dm: DisplayMesh = display_mesh(np.asarray(mesh.vertices), faces, max_faces)
+    rgb = colours.cp_colours(cp[dm.source_face], cp_range)
+    geom = mc.face_coloured_geometry(dm.vertices, dm.faces, rgb)
+    cmds.append(mc.set_object(f"{body}/vehicle", mc.mesh_object(geom, vertex_colors=True)))
+
+    L = float(view.reference_length)
+    blo, bhi = np.asarray(mesh.bounds, dtype=float)
+    size = float(np.max(bhi - blo))
+    r = 0.06 * text  # tube radius of vectors and lines
+
+    # Body axes at the nose (the body-frame origin), drawn on top of the surface.
+    axis_len = 0.3 * max(size, L)
+    for k, name in enumerate("xyz"):
+        end = np.zeros(3)
+        end[k] = axis_len
+        cmds.append(_arrow(f"{body}/axes/{name}", np.zeros(3), end, 0.6 * r,
+                           _AXIS_RGB[name], on_top=True))
+        cmds += _label(f"{group}/labels/axis_{name}", name, R @ (end * 1.12), text,
+                       _AXIS_RGB[name])
+
+    # Moment reference point.
+    mp = np.asarray(view.moment_point, dtype=float)
+    cmds.append(_ball(f"{body}/moment_point", mp, 2.0 * r, _MRP_RGB))
+    cmds += _label(f"{group}/labels/moment_point", "MRP", R @ mp + [-1.2 * text, 0, -1.2 * text],
+                   0.8 * text, _MRP_RGB)
+
+    # Freestream ahead of the nose (display frame: along +x).
+    dlo = placed.lo
+    head = np.array([dlo[0] + 0.65 * L, 0.0, 0.0])
+    tail = np.array([dlo[0] + 0.05 * L, 0.0, 0.0])
+    cmds.append(_arrow(f"{group}/freestream", tail, head, 1.5 * r, _FLOW_RGB))
+    flow_text = f"V\u221e  \u03b1 = {view.alpha_deg:g}\u00b0"
+    if view.beta_deg:
+        flow_text += f"  \u03b2 = {view.beta_deg:g}\u00b0"
+    cmds += _label(f"{group}/labels/freestream", flow_text,
+                   0.5 * (tail + head) + [0, 0, 1.3 * text], text, _FLOW_RGB)
+
+    # Forces at the CG (or on the line of action): drag along v, lift normal to it, resultant.
+    cg = view.cg_point()
+    anchor = R @ (cg if cg is not None else view.line_of_action_point())
+    f = R @ view.force()  # (CD, CS, CL) in the display frame
+    fmag = float(np.linalg.norm(f))
+    c = view.coefficients
+    if fmag > 0:
+        k = _vector_length(view) / fmag
+        drag = np.array([f[0], 0.0, 0.0])
+        lift = np.array([0.0, f[1], f[2]])
+        forces = f"{group}/forces"
+        cmds.append(_arrow(f"{forces}/resultant", anchor, anchor + k * f, 1.3 * r,
+                           _RESULTANT_RGB, on_top=True))
+        cmds.append(_arrow(f"{forces}/drag", anchor, anchor + k * drag, 1.1 * r, _DRAG_RGB,
+                           on_top=True))
+        cmds.append(_arrow(f"{forces}/lift", anchor, anchor + k * lift, 1.1 * r, _LIFT_RGB,
+                           on_top=True))
+        cmds += _label(f"{group}/labels/resultant", "R", anchor + k * f + 0.8 * text * _unit(f),
+                       text, _RESULTANT_RGB)
+        cmds += _label(f"{group}/labels/drag", f"D  CD = {float(c['CD']):.3f}",
+                       anchor + k * drag + [-2.0 * text, 0, -1.1 * text], text, _DRAG_RGB)
+        cmds += _label(f"{group}/labels/lift", f"L  CL = {float(c['CL']):.3f}",
+                       anchor + k * lift + [0, 0, 0.9 * text], text, _LIFT_RGB)
+
+    # CG trim line (body x-z plane), coloured by Cm_alpha; the unstable part red, striped.
+    if view.trim is not None:
+        pts = view.trim.xyz()
+        stable = view.trim.is_stable()
+        rgb_t = colours.cm_alpha_colours(view.trim.cm_alpha, cm_range, stable)
+        cmds.append(mc.set_object(f"{body}/trim_line/cm_alpha",
+                                  _tube_object(pts, rgb_t, 1.6 * r)))
+        if np.any(~stable):
+            stripes = (np.arange(len(pts)) // 2) % 2 == 0
+            rgb_u = np.where(stripes[:, None], colours.UNSTABLE_RGB, colours.UNSTABLE_STRIPE_RGB)
+            rgb_u = np.where(stable[:, None], np.nan, rgb_u)
+            cmds.append(mc.set_object(f"{body}/trim_line/unstable",
+                                      _tube_object(pts, rgb_u, 2.6 * r)))
+            unstable_pts = pts[~stable]
+            mid = unstable_pts[len(unstable_pts) // 2]
+            cmds += _label(f"{group}/labels/unstable", "unstable", R @ mid + [2.6 * text, 0, 0],
+                           text, colours.UNSTABLE_RGB)
+        ends = pts[[0, -1]] @ R.T
+        end = ends[int(np.argmin(ends[:, 2]))]
+        cmds += _label(f"{group}/labels/trim_line",
+                       f"trim line, \u03b1T = {view.trim.alpha_deg:g}\u00b0",
+                       end + [4.0 * text, 0, -0.9 * text], 0.8 * text, (0.25, 0.25, 0.25))
+    if cg is not None:
+        cmds.append(_ball(f"{body}/cg", cg, 0.3 * text, _CG_RGB))
+        cmds += _label(f"{group}/labels/cg", "CG", R @ cg + [-1.5 * text, 0, 1.0 * text], text,
+                       _CG_RGB)
+
+    # Title above the vehicle.
+    ld = float(c.get("LD", float("nan")))
+    title = (f"{view.label}\n\u03b1 = {view.alpha_deg:g}\u00b0   M = {_mach(view.mach)}   "
+             f"L/D = {ld:.3f}")
+    dhi = placed.hi
+    centre_x = 0.5 * (dlo[0] + dhi[0])
+    cmds += _label(f"{group}/labels/title", title, [centre_x, 0.0, dhi[2] + 2.2 * text],
+                   1.5 * text, (0.1, 0.1, 0.1))
+
+    shown = f"{len(dm.faces)} of {dm.full_faces} faces drawn"
+    if dm.decimated:
+        shown += " (decimated for display only)"
+    msg = (f"{view.label}: alpha={view.alpha_deg:g} deg, beta={view.beta_deg:g} deg, "
+           f"Mach={_mach(view.mach)}, CL={float(c['CL']):.4f}, CD={float(c['CD']):.4f}, "
+           f"L/D={ld:.4f}, Cm={float(c['Cm']):.4f}; {shown}")
+    return cmds, msg
+
+
+def _stage() -> list:
+    """Background, grid and default axes off."""
+    return [
+        mc.set_property("/Background", "top_color", [1.0, 1.0, 1.0]),
+        mc.set_property("/Background", "bottom_color", [0.86, 0.89, 0.93]),
+        mc.set_property("/Grid", "visible", False),
+        mc.set_property("/Axes", "visible", False),
+    ]
+
+
+def _camera(points: np.ndarray, aspect: float = 1.5, fov_deg: float = 40.0) -> list:
+    """A camera along :data:`VIEW_DIRECTION`, aimed at the origin, that sees ``points`` (m).
+
+    The distance is the smallest at which every point falls inside the field of view of a
+    window of the given aspect ratio (the meshcat page fills the browser window).
+    """
+    d = VIEW_DIRECTION
+    right = np.cross(-d, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, -d)
+    tv = math.tan(math.radians(fov_deg) / 2)
+    th = aspect * tv
+    p = np.asarray(points, dtype=float)
+    depth = p @ d  # towards the camera
+    need = np.maximum(np.abs(p @ right) / th, np.abs(p @ up) / tv) + depth
+    dist = 1.08 * float(np.max(need))
+    pos = d * dist
+    # The camera node is rotated +90 deg about x (three.js is y-up): world (X, Y, Z) is
+    # (X, Z, -Y) in the camera's parent frame.
+    local = [float(pos[0]), float(pos[2]), float(-pos[1])]
+    camera = mc.perspective_camera(fov_deg=fov_deg, aspect=aspect, far=50.0 * dist)
+    return [
+        mc.set_object("/Cameras/default/rotated", camera),
+        mc.set_property("/Cameras/default/rotated/<object>", "position", local),
+    ]
+
+
+def _legends(group: str, views, cp_range, cm_range, start: np.ndarray, height: float,
+             text: float) -> tuple[list, list]:
+    """Colour bars (Cp, and Cm_alpha when a trim line is drawn) side by side on screen.
+
+    Returns the commands and the corners of the bars (m), for the camera fit.
+    """
+    cmds, corners = [], []
+    model = views[0].model
+    pics = [colours.colour_bar_picture(
+        f"Cp, {model}\nrange {cp_range[0]:.2f} to {cp_range[1]:.2f}", cp_range,
+        lambda vals: colours.cp_colours(vals, cp_range))]
+    names = ["cp"]
+    if any(v.trim is not None for v in views):
+        unstable = any(np.any(~v.trim.is_stable()) for v in views if v.trim is not None)
+        extra = [("Cm\u03b1 \u2265 0: unstable", colours.UNSTABLE_RGB)] if unstable else []
+        pics.append(colours.colour_bar_picture(
+            f"Cm\u03b1 (1/rad), trim line\nrange {cm_range[0]:.2f} to 0", cm_range,
+            lambda vals: colours.cm_alpha_colours(vals, cm_range, np.ones(len(vals), bool)),
+            extra=extra))
+        names.append("cm_alpha")
+    h = min(0.95 * height, 18.0 * text)
+    pose = _facing(np.zeros(3))
+    right, up = pose[:3, 0], pose[:3, 2]
+    along = 0.0
+    for name, pic in zip(names, pics, strict=True):
+        w = h * pic.aspect
+        centre = start + right * (along + w / 2)
+        cmds += _picture(f"{group}/{name}", pic, centre, w, h)
+        corners += [centre + sx * right * w / 2 + sz * up * h / 2 for sx in (-1, 1)
+                    for sz in (-1, 1)]
+        along += w + 0.5 * text
+    return cmds, corners
+
+
+def build_scene(views_or_meshes, alpha_deg: float | Sequence[float] | None = None, **kwargs
+                ) -> SceneSummary:
+    """Scene commands for views, or for meshes at ``alpha_deg`` (one angle or one each).
+
+    Extra keyword arguments go to :func:`vehicle_view` (``beta_deg``, ``mach``, ``model``,
+    ``trim``) and :func:`scene_commands` (``max_faces``, ``cp_range``).
+    """
+    scene_keys = {"max_faces", "cp_range"}
+    scene_kw = {k: kwargs.pop(k) for k in list(kwargs) if k in scene_keys}
+    views = _as_views(views_or_meshes, alpha_deg, **kwargs)
+    return scene_commands(views, **scene_kw)
+
+
+def write_html(views_or_meshes, path: str | os.PathLike,
+               alpha_deg: float | Sequence[float] | None = None, *, title: str = "aeroshell",
+               **kwargs) -> SceneSummary:
+    """Write one self-contained HTML page (opens offline) showing the vehicles side by side.
+
+    Parameters
+    ----------
+    views_or_meshes : VehicleView, trimesh.Trimesh, or a sequence of them
+        What to draw. Meshes are analysed at ``alpha_deg`` (required then).
+    path : path-like
+        Output file; written atomically (temporary file, then rename).
+    alpha_deg : float or sequence of float, optional
+        Angle(s) of attack (deg) for meshes: one for all, or one per mesh.
+    title : str
+        Page title.
+    **kwargs
+        See :func:`build_scene`.
+
+    Returns
+    -------
+    SceneSummary
+        With one message line per vehicle (faces drawn, decimation).
+
+    Examples
+    --------
+    >>> from viewer.scene import write_html                       # doctest: +SKIP
+    >>> write_html([cone, sled], "demo_out/vehicles.html", alpha_deg=[-19.3, 35.0])
+    """
+    from geometry.files import atomic_path
+
+    summary = build_scene(views_or_meshes, alpha_deg, **kwargs)
+    html = mc.static_page(summary.commands, title=title, overlay_html=summary.overlay_html)
+    with atomic_path(path) as tmp:
+        tmp.write_text(html, encoding="utf-8")
+    return summary
+
+
+def _as_views(items, alpha_deg, **kwargs) -> list[VehicleView]:
+    if isinstance(items, VehicleView) or hasattr(items, "faces"):
+        items = [items]
+    items = list(items)
+    if not items:
+        raise ValueError("views_or_meshes must contain at least one vehicle")
+    if alpha_deg is None:
+        alphas = [None] * len(items)
+    elif np.ndim(alpha_deg) == 0:
+        alphas = [float(alpha_deg)] * len(items)
+    else:
+        alphas = [float(a) for a in alpha_deg]
+        if len(alphas) != len(items):
+            raise ValueError(f"alpha_deg has {len(alphas)} values for {len(items)} vehicles")
+    views = []
+    for item, a in zip(items, alphas, strict=True):
+        if isinstance(item, VehicleView):
+            views.append(item)
+        else:
+            if a is None:
+                raise ValueError("alpha_deg is required to draw a mesh")
+            views.append(vehicle_view(item, a, **kwargs))
+    return views
+
+
+def _overlay(views, cp_range) -> str:
+    """An HTML header for the static page: condition, coefficients and the Cp range."""
+    import html
+
+    rows = []
+    for v in views:
+        c = v.coefficients
+        rows.append(
+            f"<b>{html.escape(v.label)}</b>: \u03b1 = {v.alpha_deg:g}\u00b0, "
+            f"\u03b2 = {v.beta_deg:g}\u00b0, M = {_mach(v.mach)} &middot; "
+            f"CL = {float(c['CL']):.3f}, CD = {float(c['CD']):.3f}, "
+            f"L/D = {float(c.get('LD', float('nan'))):.3f}")
+    lo, hi = cp_range
+    stops = ", ".join(colours.css(colours.cp_colours(np.array([lo + (hi - lo) * t]),
+                                                    cp_range)[0])
+                      for t in np.linspace(0, 1, 9))
+    return (
+        '<div id="aeroshell-info" style="position:absolute;left:10px;top:8px;'
+        'background:rgba(255,255,255,0.85);padding:6px 10px;border-radius:4px;'
+        'font:13px DejaVu Sans,Helvetica,Arial,sans-serif;color:#222;z-index:10">'
+        + "<br>".join(rows)
+        + f'<br>Cp ({html.escape(views[0].model)}): {lo:.2f} '
+        f'<span style="display:inline-block;width:160px;height:10px;vertical-align:middle;'
+        f'background:linear-gradient(to right, {stops})"></span> {hi:.2f}'
+        "</div>")
+
+
+# --------------------------------------------------------------------------- primitives
+
+
+def _mach(m: float) -> str:
+    return "\u221e" if math.isinf(m) else f"{m:g}"
+
+
+def _slug(text: str) -> str:
+    s = "".join(ch if ch.isalnum() else "-" for ch in str(text).lower()).strip("-")
+    return s or "vehicle"
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = float(np.linalg.norm(v))
+    return np.asarray(v, dtype=float) / n if n > 0 else np.zeros(3)
+
+
+def _translation(t) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, 3] = np.asarray(t, dtype=float)
+    return m
+
+
+def _centroid(mesh) -> np.ndarray:
+    try:
+        if mesh.is_watertight and mesh.volume > 0:
+            c = np.asarray(mesh.center_mass, dtype=float)
+            return np.array([c[0], 0.0, c[2]])
+    except Exception:  # noqa: BLE001 - an unusual mesh still gets an area centroid
+        pass
+    tri = np.asarray(mesh.triangles)
+    area = np.asarray(mesh.area_faces)
+    c = (tri.mean(axis=1) * area[:, None]).sum(axis=0) / max(area.sum(), 1e-300)
+    return np.array([c[0], 0.0, c[2]])
+
+
+def _nearest_on_polyline(pts: np.ndarray, p: np.ndarray) -> np.ndarray:
+    best, best_d = pts[0], np.inf
+    for a, b in zip(pts[:-1], pts[1:], strict=True):
+        ab = b - a
+        t = np.clip(float((p - a) @ ab) / max(float(ab @ ab), 1e-300), 0.0, 1.0)
+        q = a + t * ab
+        d = float(np.linalg.norm(p - q))
+        if d < best_d:
+            best, best_d = q, d
+    return np.asarray(best, dtype=float)
+
+
+def _tube_mesh(points: np.ndarray, radius: float, sides: int = 10):
+    """Vertices, faces and the segment index of each face of a tube along a polyline."""
+    pts = np.asarray(points, dtype=float)
+    verts, faces, seg = [], [], []
+    ang = np.linspace(0, 2 * np.pi, sides, endpoint=False)
+    n0 = 0
+    for i in range(len(pts) - 1):
+        a, b = pts[i], pts[i + 1]
+        axis = b - a
+        length = float(np.linalg.norm(axis))
+        if length == 0:
+            continue
+        axis /= length
+        ref = np.array([0.0, 1.0, 0.0]) if abs(axis[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
+        u = np.cross(axis, ref)
+        u /= np.linalg.norm(u)
+        w = np.cross(axis, u)
+        ring = radius * (np.cos(ang)[:, None] * u + np.sin(ang)[:, None] * w)
+        verts += [a + ring, b + ring]
+        j = np.arange(sides)
+        jn = (j + 1) % sides
+        quad = np.stack([np.column_stack([j, jn, sides + j]),
+                         np.column_stack([jn, sides + jn, sides + j])], axis=1).reshape(-1, 3)
+        faces.append(quad + n0)
+        seg += [i] * len(quad)
+        n0 += 2 * sides
+    return np.vstack(verts), np.vstack(faces), np.asarray(seg)
+
+
+def _tube_object(points: np.ndarray, point_rgb: np.ndarray, radius: float):
+    """A tube drawn on top; segment i takes the colour of point i (NaN rows are skipped)."""
+    pts = np.asarray(points, dtype=float)
+    rgb = np.asarray(point_rgb, dtype=float)
+    keep = ~np.isnan(rgb[:-1]).any(axis=1) & ~np.isnan(rgb[1:]).any(axis=1)
+    v, f, seg = _tube_mesh(pts, radius)
+    mask = keep[seg]
+    geom = mc.face_coloured_geometry(v, f[mask], rgb[seg[mask]])
+    return mc.mesh_object(geom, vertex_colors=True, on_top=True)
+
+
+def _arrow(path: str, start, end, radius: float, rgb, *, on_top: bool = False,
+           lit: bool = False) -> dict:
+    import trimesh
+
+    start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    axis = end - start
+    length = float(np.linalg.norm(axis))
+    head = min(0.3 * length, 6.0 * radius)
+    shaft_end = start + axis * (1 - head / length)
+    shaft = trimesh.creation.cylinder(radius=radius, segment=np.array([start, shaft_end]),
+                                      sections=12)
+    cone = trimesh.creation.cone(radius=2.6 * radius, height=head, sections=16)
+    cone.apply_transform(_align_z(axis / length, shaft_end))
+    m = trimesh.util.concatenate([shaft, cone])
+    rgb_f = np.tile(np.asarray(rgb, dtype=float), (len(m.faces), 1))
+    geom = mc.face_coloured_geometry(m.vertices, m.faces, rgb_f)
+    obj = mc.mesh_object(geom, vertex_colors=True, lit=lit and not on_top, on_top=on_top)
+    return mc.set_object(path, obj)
+
+
+def _align_z(direction: np.ndarray, origin: np.ndarray) -> np.ndarray:
+    """4 x 4 matrix taking +z to ``direction`` and the origin to ``origin``."""
+    z = np.asarray(direction, dtype=float)
+    ref = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    x = np.cross(ref, z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, z, origin
+    return m
+
+
+def _ball(path: str, centre, radius: float, rgb) -> dict:
+    import trimesh
+
+    s = trimesh.creation.icosphere(subdivisions=2, radius=radius)
+    s.apply_translation(np.asarray(centre, dtype=float))
+    geom = mc.face_coloured_geometry(s.vertices, s.faces,
+                                     np.tile(np.asarray(rgb, dtype=float), (len(s.faces), 1)))
+    return mc.set_object(path, mc.mesh_object(geom, vertex_colors=True, on_top=True))
+
+
+def _facing(centre) -> np.ndarray:
+    """4 x 4 pose of a label at ``centre`` whose face (local -y) looks at the camera."""
+    y = -VIEW_DIRECTION
+    z = np.array([0.0, 0.0, 1.0]) - y[2] * y
+    z /= np.linalg.norm(z)
+    x = np.cross(y, z)
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, z, np.asarray(centre, dtype=float)
+    return m
+
+
+def _label(path: str, text: str, centre, height: float, rgb) -> list:
+    """A text label facing the camera, centred at ``centre``; ``height`` per line (m)."""
+    pic = colours.text_picture(text, rgb, background=(1.0, 1.0, 1.0))
+    h = height * (text.count("\n") + 1)
+    return _picture(path, pic, np.asarray(centre, dtype=float), h * pic.aspect, h)
+
+
+def _picture(path: str, pic: colours.Picture, centre, width: float, height: float) -> list:
+    quad = mc.TexturedQuad(width, height)
+    obj = mc.mesh_object(quad, texture=mc.image_texture(pic.png), on_top=True)
+    return [mc.set_object(path, obj), mc.set_transform(path, _facing(centre))]
