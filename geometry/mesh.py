@@ -70,7 +70,14 @@ def revolve(
             pts.append(p[i])
             seg_code.append(code)
     prof = np.asarray(pts)
-    codes = np.asarray(seg_code[1:], dtype=np.int32)  # strip between point i and i+1 -> code of i+1
+    seg_code_a = np.asarray(seg_code, dtype=np.int32)
+    # drop points that coincide with their predecessor (e.g. a vanishing shoulder arc)
+    tol = 1e-7 * max(float(np.abs(prof).max()), 1e-300)
+    keep = np.ones(len(prof), dtype=bool)
+    keep[1:] = np.hypot(*(np.diff(prof, axis=0).T)) > tol
+    prof, seg_code_a = prof[keep], seg_code_a[keep]
+    seg_code = list(seg_code_a)
+    codes = seg_code_a[1:]  # strip between point i and i+1 -> code of i+1
     if closed_loop:
         last = seg_code[-1]
         if np.allclose(prof[0], prof[-1]):
@@ -151,8 +158,10 @@ def from_profile(
 
 
 def sections_for(radius: float, max_edge: float, minimum: int = 64) -> int:
-    """Sections around the axis so that the longest circumferential edge is <= ``max_edge``."""
-    return max(minimum, int(math.ceil(2.0 * math.pi * radius / max_edge)))
+    """Sections around the axis so that the longest circumferential edge is <= ``max_edge``
+    (at least ``minimum``, rounded up to a multiple of 4)."""
+    n = max(minimum, int(math.ceil(2.0 * math.pi * radius / max_edge)))
+    return 4 * ((n + 3) // 4)  # a multiple of 4: the mesh is mirror-symmetric in y and z
 
 
 # --------------------------------------------------------------------------- validation
@@ -231,10 +240,7 @@ def load(path: str | os.PathLike, *, repair: bool = True, scale: float = 1.0) ->
     if scale != 1.0:
         mesh.apply_scale(scale)
     if repair:
-        nv = len(mesh.vertices)
-        mesh.merge_vertices()
-        if len(mesh.vertices) != nv:
-            repairs.append(f"merged {nv - len(mesh.vertices)} duplicate vertices")
+        mesh.merge_vertices()  # STL stores no shared vertices: merging is not a repair
         keep = mesh.nondegenerate_faces()
         if not keep.all():
             mesh.update_faces(keep)
@@ -292,20 +298,25 @@ def region_areas(mesh: trimesh.Trimesh) -> dict[str, float]:
 def projected_area(mesh: trimesh.Trimesh, direction: Sequence[float] = (1.0, 0.0, 0.0)) -> float:
     """Area (m²) of the shadow of ``mesh`` on a plane normal to ``direction``.
 
-    Exact for any closed mesh (the union of the projected triangles).
+    Exact for any closed mesh: the union of the projected front-facing triangles (a closed
+    surface's shadow is covered by its faces that face the light).
     """
+    import shapely
+
     d = np.asarray(direction, float)
     d = d / np.linalg.norm(d)
-    try:
-        from trimesh.path.polygons import projected
-
-        poly = projected(mesh, normal=d, rpad=1e-9, precise=True)
-        if poly is not None and poly.area > 0:
-            return float(poly.area)
-    except Exception:  # shapely missing or degenerate: fall back
-        pass
-    # Fallback for closed bodies whose lines along d cross the surface twice.
-    return float(0.5 * np.abs(mesh.face_normals @ d) @ mesh.area_faces)
+    front = mesh.face_normals @ d < 0.0
+    if not front.any():
+        return 0.0
+    # orthonormal basis of the projection plane
+    helper = np.array([0.0, 0.0, 1.0]) if abs(d[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    e1 = np.cross(d, helper)
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(d, e1)
+    tri = mesh.triangles[front]
+    uv = np.stack([tri @ e1, tri @ e2], axis=-1)
+    polys = shapely.polygons(np.concatenate([uv, uv[:, :1]], axis=1))
+    return float(shapely.union_all(polys).area)
 
 
 def summary(mesh: trimesh.Trimesh) -> dict:

@@ -96,7 +96,7 @@ def sphere_cone_forebody_area(rb: float, theta: float, rn: float, rs: float) -> 
     nose = 2.0 * math.pi * rn**2 * (1.0 - math.sin(theta))
     slant = (st.r_c - st.r_t) / math.sin(theta)
     cone = math.pi * (st.r_t + st.r_c) * slant
-    # torus zone: r = a + rs*cos(phi), phi from theta... param: point = (a + rs cos u, cx - rs sin u)
+    # torus zone: point = (a + rs cos u, cx - rs sin u), u from theta to 0
     # for u from theta (cone tangency) down to 0 (max radius): dA = 2*pi*r*rs du
     a = rb - rs
     shoulder = 2.0 * math.pi * rs * (a * theta + rs * math.sin(theta))
@@ -120,7 +120,7 @@ def sphere_cone_profile(
     """
     st = sphere_cone_stations(rb, theta, rn, rs)
     segs: list[Segment] = []
-    # nose cap: sphere centre (0, rn); point at polar angle t from the nose: (rn sin t, rn - rn cos t)
+    # nose cap: sphere centre (0, rn); at polar angle t: (rn sin t, rn - rn cos t)
     t_end = math.pi / 2 - theta
     segs.append(Segment("nose", _arc((0.0, rn), rn, 0.0, t_end, _count(rn * t_end, max_edge))))
     cone_len = (st.r_c - st.r_t) / math.sin(theta)
@@ -148,7 +148,8 @@ def sphere_cone_profile(
     line = _line(tuple(p_b), (r_top, x_top), _count(back_len, max_edge))
     back = line if aft is None else np.vstack([aft, line[1:]])
     segs.append(Segment("backshell", back))
-    segs.append(Segment("backshell_cap", _line((r_top, x_top), (0.0, x_top), _count(r_top, max_edge))))
+    cap = _line((r_top, x_top), (0.0, x_top), _count(r_top, max_edge))
+    segs.append(Segment("backshell_cap", cap))
     return segs
 
 
@@ -198,7 +199,8 @@ def ellipsled_profile(
     segs = [Segment("nose", nose)]
     if body_len > 0:
         segs.append(
-            Segment("body", _line((radius, nose_length), (radius, length), _count(body_len, max_edge)))
+            Segment("body", _line((radius, nose_length), (radius, length),
+                                  _count(body_len, max_edge)))
         )
     segs.append(Segment("base", _line((radius, length), (0.0, length), _count(radius, max_edge))))
     return segs

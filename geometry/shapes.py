@@ -324,7 +324,7 @@ class TensionCone:
             raise ValueError(
                 f"diameter must be larger than its rigid body: the IAD's shell rim radius "
                 f"{self.rim_radius:.4g} m must exceed attach_radius {ra:g} m by 5 % "
-                f"(diameter > {2 * (1.05 * ra + self.torus_minor * (1 - math.cos(math.radians(self.rim_angle_deg)))):.4g} m), "
+                f"(diameter > {self._min_diameter():.4g} m), "
                 f"got diameter {d:g} m"
             )
         if self.shell_thickness >= 0.5 * self.torus_minor:
@@ -332,6 +332,10 @@ class TensionCone:
                 f"shell_thickness must be < half the torus minor radius "
                 f"({0.5 * self.torus_minor:.4g} m), got {self.shell_thickness:g}"
             )
+
+    def _min_diameter(self) -> float:
+        cos_rim = math.cos(math.radians(self.rim_angle_deg))
+        return 2 * 1.05 * self.attach_radius / (1 - 2 * self.torus_minor_ratio * (1 - cos_rim))
 
     @property
     def torus_minor(self) -> float:
@@ -475,7 +479,7 @@ class IADVehicle:
                 f"iad_diameter must be larger than the rigid body's diameter "
                 f"{self.body.diameter:g} m, got {d:g}"
             )
-        self.iad  # validates the IAD parameters
+        _ = self.iad  # validates the IAD parameters
 
     @property
     def iad(self) -> TensionCone:

@@ -50,7 +50,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="nose length / half-width [1: hemisphere]")
     common(q)
 
-    q = kinds.add_parser("tension-cone", help="sphere-cone with a tension-cone IAD, or the IAD alone")
+    q = kinds.add_parser("tension-cone",
+                         help="sphere-cone with a tension-cone IAD, or the IAD alone")
     q.add_argument("--diameter", type=float, default=30.0, help="deployed IAD diameter, m [30]")
     q.add_argument("--body-diameter", type=float, default=10.0,
                    help="rigid Pathfinder-like body diameter, m [10]")
@@ -155,7 +156,8 @@ def format_summary(info: dict, title: str = "mesh") -> str:
     c = info["centroid"]
     lines = [
         f"{title}",
-        f"  faces          {info['faces']:>12,d}   watertight: {'yes' if info['watertight'] else 'NO'}",
+        f"  faces          {info['faces']:>12,d}   watertight: "
+        f"{'yes' if info['watertight'] else 'NO'}",
         f"  total area     {info['total_area']:>12.3f} m^2",
     ]
     for k, v in info["areas"].items():

@@ -1,0 +1,24 @@
+"""Shared test set-up: strict mesh checks on, a numba cache, no stray warnings."""
+
+from __future__ import annotations
+
+import os
+import warnings
+
+import pytest
+
+_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+os.environ.setdefault("NUMBA_CACHE_DIR", os.path.join(_ROOT, ".numba_cache"))
+os.environ.setdefault("MPLBACKEND", "Agg")
+warnings.filterwarnings("ignore", message=".*zmq.eventloop.*")
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _strict_meshes():
+    """Every mesh built during the tests passes the expensive validity checks."""
+    import geometry.mesh as gmesh
+
+    old = gmesh.STRICT
+    gmesh.STRICT = True
+    yield
+    gmesh.STRICT = old

@@ -1,0 +1,112 @@
+"""The ``aeroshell mesh`` and ``demo`` commands: summaries, JSON, files and bad input."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from aeroshell.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_sphere_cone_json_and_file(tmp_path, capsys):
+    out_file = tmp_path / "sc.stl"
+    code, out, err = run(capsys, "mesh", "sphere-cone", "--diameter", "10", "--half-angle", "70",
+                         "--nose-radius", "2.5", "-o", str(out_file), "--json")
+    assert code == 0
+    info = json.loads(out)
+    for key in ("faces", "watertight", "total_area", "volume", "areas", "projected_area",
+                "centroid"):
+        assert key in info
+    assert info["watertight"] is True
+    fore = info["areas"]["nose"] + info["areas"]["forebody"]
+    assert fore == pytest.approx(83.50, rel=2e-3)
+    assert out_file.exists() and out_file.stat().st_size > 1000
+
+
+def test_ellipsled_text_summary(capsys):
+    code, out, _ = run(capsys, "mesh", "ellipsled", "--length", "30", "--diameter", "10")
+    assert code == 0
+    assert "watertight: yes" in out and "volume" in out and "nose" in out
+
+
+def test_tension_cone_reports_sizing_properties(capsys):
+    code, out, _ = run(capsys, "mesh", "tension-cone", "--diameter", "30", "--json")
+    assert code == 0
+    props = json.loads(out)["properties"]
+    for key in ("shell_area", "torus_major_radius", "torus_minor_radius", "torus_volume",
+                "stress_per_pressure_attach"):
+        assert props[key] > 0
+
+
+def test_import_and_scale(tmp_path, capsys):
+    f = tmp_path / "a.stl"
+    assert run(capsys, "mesh", "sphere-cone", "-o", str(f))[0] == 0
+    code, out, _ = run(capsys, "mesh", "import", str(f), "--scale", "0.8", "--json")
+    assert code == 0
+    info = json.loads(out)
+    assert info["watertight"] and info["repairs"] == []
+
+
+def test_case_writes_every_vehicle(tmp_path, capsys):
+    code, out, _ = run(capsys, "mesh", "case", "baseline", "--out-dir", str(tmp_path), "--json")
+    assert code == 0
+    info = json.loads(out)
+    assert set(info) == {"sphere_cone_10m", "ellipsled_10x30", "sphere_cone_iad20",
+                         "sphere_cone_iad30", "sphere_cone_iad50"}
+    assert all((tmp_path / f"{k}.stl").exists() for k in info)
+
+
+@pytest.mark.parametrize(
+    "argv, word",
+    [
+        (["mesh", "sphere-cone", "--diameter", "-1"], "diameter"),
+        (["mesh", "sphere-cone", "--diameter", "0"], "diameter"),
+        (["mesh", "sphere-cone", "--diameter", "nan"], "diameter"),
+        (["mesh", "sphere-cone", "--diameter", "ten"], "--diameter"),
+        (["mesh", "sphere-cone", "--half-angle", "95"], "half_angle_deg"),
+        (["mesh", "sphere-cone", "--nose-radius", "40"], "nose_radius"),
+        (["mesh", "tension-cone", "--diameter", "9"], "diameter"),
+        (["mesh", "ellipsled", "--length", "-30"], "length"),
+        (["mesh", "case", "nosuchcase"], "unknown case"),
+        (["mesh", "import", "/nonexistent/x.stl"], "not found"),
+        (["mesh", "sphere-cone", "--faces", "3"], "target_faces"),
+    ],
+)
+def test_bad_input_one_line_exit_2_no_file(tmp_path, capsys, argv, word):
+    out_file = tmp_path / "never.stl"
+    code, out, err = run(capsys, *argv, "-o", str(out_file)) if argv[1] != "case" else run(
+        capsys, *argv, "--out-dir", str(tmp_path / "d"))
+    assert code == 2
+    assert word in err
+    assert len(err.strip().splitlines()) == 1
+    assert "Traceback" not in err
+    assert not out_file.exists() and not (tmp_path / "d").exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_console_script_exits_2_without_traceback(tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-m", "aeroshell.cli", "mesh", "sphere-cone", "--diameter", "-3",
+         "-o", str(tmp_path / "x.stl")],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.strip().startswith("aeroshell: error:")
+    assert "Traceback" not in proc.stderr
+    assert not (tmp_path / "x.stl").exists()
+
+
+def test_demo_builds_baseline(tmp_path, capsys):
+    code, out, _ = run(capsys, "demo", "--out", str(tmp_path))
+    assert code == 0
+    assert "sphere_cone_10m" in out and "ellipsled_10x30" in out
+    assert (tmp_path / "meshes" / "sphere_cone_10m.stl").exists()
