@@ -60,3 +60,47 @@ def _default(o: object):
     if isinstance(o, np.generic):
         return o.item()
     raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def resolve_mesh(text: str, max_edge: float | None = None):
+    """A mesh from a file path or a built-in vehicle name.
+
+    Parameters
+    ----------
+    text
+        A mesh file (STL, OBJ, PLY, GLB, OFF; loaded with :func:`geometry.mesh.load`) or the
+        name of a vehicle of the built-in ``baseline`` case (e.g. ``sphere_cone_10m``,
+        ``ellipsled_10x30``), built with its region tags and reference values. An existing
+        file wins over a name.
+    max_edge
+        Resolution (m) for a built-in vehicle; default the case's.
+
+    Returns
+    -------
+    (mesh, vehicle)
+        ``vehicle`` is the :class:`aeroshell.cases.Vehicle` (with ``alpha_trim_deg``) or
+        ``None`` for a file.
+
+    Raises
+    ------
+    ValueError
+        Neither a file nor a known vehicle (the message lists the names).
+    """
+    from pathlib import Path
+
+    from aeroshell import cases
+    from geometry import mesh as gmesh
+    from geometry import shapes
+
+    p = Path(str(text))
+    if p.exists():
+        return gmesh.load(p), None
+    vehicles = cases.load("baseline").vehicles
+    if text in vehicles:
+        v = vehicles[text]
+        h = v.max_edge if max_edge is None else validate.positive("--max-edge", max_edge, "m")
+        return shapes.build(v.shape, max_edge=h), v
+    raise ValueError(
+        f"{text!r} is neither a mesh file nor a built-in vehicle; vehicles: "
+        f"{', '.join(vehicles)}"
+    )
