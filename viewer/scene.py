@@ -32,8 +32,11 @@ __all__ = [
     "TrimLine",
     "VehicleView",
     "build_scene",
+    "from_trim",
     "scene_commands",
+    "trim_line",
     "vehicle_view",
+    "wind_rotation",
     "write_html",
 ]
 
@@ -118,6 +121,8 @@ class VehicleView:
         CG marker position (m); defaults to the trim-line point nearest the centroid.
     model : str
         Name of the aerodynamic model (shown in the legend).
+    notes : list of str
+        Remarks printed with the scene summary (e.g. why no trim line is drawn).
     """
 
     mesh: object
@@ -132,6 +137,7 @@ class VehicleView:
     trim: TrimLine | None = None
     cg: np.ndarray | None = None
     model: str = "modified-newtonian"
+    notes: list = field(default_factory=list)
 
     def freestream(self) -> np.ndarray:
         """Unit vector of the air velocity relative to the body (README convention)."""
@@ -235,8 +241,13 @@ def vehicle_view(mesh, alpha_deg: float, beta_deg: float = 0.0, mach: float = ma
     )
     if isinstance(trim, TrimLine):
         view.trim = trim
-    elif trim == "auto":
-        view.trim = trim_line(view, gas=gas)
+    elif isinstance(trim, str) and trim == "auto":
+        try:
+            view.trim = trim_line(view, gas=gas)
+        except ValueError as exc:  # e.g. the line misses the body at this alpha
+            view.notes.append(f"no trim line: {exc}")
+    elif trim is not None and hasattr(trim, "cm_alpha"):
+        view.trim = from_trim(trim)
     elif trim is not None:
         raise ValueError(f"trim must be a TrimLine, 'auto' or None; got {trim!r}")
     return view
@@ -264,69 +275,32 @@ def _check_mach(mach: float) -> float:
     return flow.check_mach(mach, "mach", warn=False)
 
 
-def trim_line(view: VehicleView, *, gas=None, n_points: int = 61) -> TrimLine:
-    """The CG trim line of ``view`` at its angle of attack, with Cm_alpha along it.
+def trim_line(view: VehicleView, *, gas=None, n_points: int = 101) -> TrimLine:
+    """The CG trim line of ``view`` at its angle of attack, from :func:`aero.trim.trim_line`.
 
-    Uses ``aero.trim`` when available; otherwise the line of action of the resultant force
-    (every CG on it gives Cm = 0), clipped to the vehicle's x-z extent, with
-    Cm_alpha(p) = dCm0/dalpha + ((z0 - z) dCA/dalpha - (x0 - x) dCN/dalpha) / L
-    from central differences of the panel coefficients (step 0.5 deg).
+    The line is the line of action of the resultant (every CG on it gives Cm = 0), clipped
+    to the inside of the vehicle, with Cm_alpha (1/rad) at each point.
     """
-    try:
-        from aero import trim as aero_trim
-    except ImportError:
-        aero_trim = None
-    if aero_trim is not None and hasattr(aero_trim, "trim_line"):
-        return _from_aero_trim(aero_trim, view, gas=gas)
-    from aero import panel
+    from aero import trim as aero_trim
 
-    kw = {} if gas is None else {"gas": gas}
-    ref = panel.reference_of(view.mesh)
-    a, b = math.radians(view.alpha_deg), math.radians(view.beta_deg)
-    h = math.radians(0.5)
-    up = panel.coefficients(view.mesh, a + h, b, view.mach, view.model, reference=ref, **kw)
-    dn = panel.coefficients(view.mesh, a - h, b, view.mach, view.model, reference=ref, **kw)
-    d_ca = (float(up["CA"]) - float(dn["CA"])) / (2 * h)
-    d_cn = (float(up["CN"]) - float(dn["CN"])) / (2 * h)
-    d_cm = (float(up["Cm"]) - float(dn["Cm"])) / (2 * h)
-    p0 = view.line_of_action_point()
-    f = view.force()
-    d = np.array([f[0], 0.0, f[2]])
-    if np.linalg.norm(d) == 0:
-        raise ValueError("no aerodynamic force at this condition: no trim line")
-    d /= np.linalg.norm(d)
-    lo, hi = np.asarray(view.mesh.bounds, dtype=float)
-    t_lo, t_hi = -np.inf, np.inf
-    for k in (0, 2):
-        if abs(d[k]) < 1e-12:
-            if not lo[k] <= p0[k] <= hi[k]:
-                raise ValueError("the trim line does not cross the vehicle")
-            continue
-        t1, t2 = (lo[k] - p0[k]) / d[k], (hi[k] - p0[k]) / d[k]
-        t_lo, t_hi = max(t_lo, min(t1, t2)), min(t_hi, max(t1, t2))
-    if not t_hi > t_lo:
-        raise ValueError(f"the trim line at alpha_deg={view.alpha_deg:g} does not cross the "
-                         "vehicle's bounding box")
-    t = np.linspace(t_lo, t_hi, n_points)
-    pts = p0[None, :] + t[:, None] * d[None, :]
-    pts[:, 1] = 0.0
-    mp = np.asarray(view.moment_point, dtype=float)
-    cm_alpha = d_cm + ((mp[2] - pts[:, 2]) * d_ca - (mp[0] - pts[:, 0]) * d_cn) / float(ref.length)
-    return TrimLine(points=pts[:, [0, 2]], cm_alpha=cm_alpha, alpha_deg=view.alpha_deg)
+    kw = {"model": view.model}
+    if gas is not None:
+        kw["gas"] = gas
+    res = aero_trim.trim_line(view.mesh, math.radians(view.alpha_deg),
+                              math.radians(view.beta_deg), view.mach, n=n_points, **kw)
+    return from_trim(res)
 
 
-def _from_aero_trim(aero_trim, view: VehicleView, *, gas=None) -> TrimLine:
-    kw = {} if gas is None else {"gas": gas}
-    res = aero_trim.trim_line(view.mesh, math.radians(view.alpha_deg), mach=view.mach,
-                              model=view.model, **kw)
-    pts = np.asarray(getattr(res, "points", None) if not isinstance(res, dict) else res["points"])
-    get = (lambda k: res[k]) if isinstance(res, dict) else (lambda k: getattr(res, k))
-    cm = np.asarray(get("cm_alpha"), dtype=float)
-    try:
-        stable = np.asarray(get("stable"), dtype=bool)
-    except (KeyError, AttributeError):
-        stable = None
-    return TrimLine(points=pts, cm_alpha=cm, alpha_deg=view.alpha_deg, stable=stable)
+def from_trim(line) -> TrimLine:
+    """A :class:`TrimLine` from any object with ``points``, ``cm_alpha``, ``stable`` and
+    ``alpha_deg`` (or ``alpha`` in rad), e.g. :class:`aero.trim.TrimLine`."""
+    alpha_deg = getattr(line, "alpha_deg", None)
+    if alpha_deg is None:
+        alpha_deg = math.degrees(float(line.alpha))
+    stable = getattr(line, "stable", None)
+    return TrimLine(points=np.asarray(line.points, dtype=float),
+                    cm_alpha=np.asarray(line.cm_alpha, dtype=float), alpha_deg=float(alpha_deg),
+                    stable=None if stable is None else np.asarray(stable, dtype=bool))
 
 
 # --------------------------------------------------------------------------- drawing
@@ -433,11 +407,14 @@ def scene_commands(views: Sequence[VehicleView], *, max_faces: int = DEFAULT_MAX
     messages = []
     for i, p in enumerate(placed):
         group = f"{root}/{i}-{_slug(p.view.label)}"
-        draw, msg = _vehicle_commands(group, p, max_faces, cp_range, cm_range, text)
+        # Labels scale with their vehicle (within limits), titles with the layout.
+        own = 0.036 * max(p.hi[0] - p.lo[0], 1.5 * (p.hi[2] - p.lo[2]))
+        small = float(np.clip(own, 0.6 * text, text))
+        draw, msg = _vehicle_commands(group, p, max_faces, cp_range, cm_range, small, text)
         cmds += draw
         cmds.append(mc.set_transform(group, _translation([p.offset, 0.0, 0.0])))
         messages.append(msg)
-    top = total_hi[2] + 3.5 * text  # titles sit above the bodies
+    top = total_hi[2] + 4.5 * text  # titles sit above the bodies
 
     # Legends to the right of the layout, as tall as the layout.
     z_lo, z_hi = total_lo[2], max(total_hi[2], total_lo[2] + scale)
@@ -458,7 +435,7 @@ def scene_commands(views: Sequence[VehicleView], *, max_faces: int = DEFAULT_MAX
 
 
 def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_range,
-                      text: float) -> tuple[list, str]:
+                      text: float, title_text: float) -> tuple[list, str]:
     view, R = placed.view, placed.rotation
     body = f"{group}/body"
     rot = np.eye(4)
@@ -525,10 +502,10 @@ def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_
                            on_top=True))
         cmds += _label(f"{group}/labels/resultant", "R", anchor + k * f + 0.8 * text * _unit(f),
                        text, _RESULTANT_RGB)
-        cmds += _label(f"{group}/labels/drag", f"D  CD = {float(c['CD']):.3f}",
-                       anchor + k * drag + [-2.0 * text, 0, -1.1 * text], text, _DRAG_RGB)
-        cmds += _label(f"{group}/labels/lift", f"L  CL = {float(c['CL']):.3f}",
-                       anchor + k * lift + [0, 0, 0.9 * text], text, _LIFT_RGB)
+        cmds += _label(f"{group}/labels/drag", "D", anchor + k * drag + [0.9 * text, 0, 0],
+                       text, _DRAG_RGB)
+        cmds += _label(f"{group}/labels/lift", "L", anchor + k * lift + [0, 0, 0.9 * text],
+                       text, _LIFT_RGB)
 
     # CG trim line (body x-z plane), coloured by Cm_alpha; the unstable part red, striped.
     if view.trim is not None:
@@ -559,19 +536,20 @@ def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_
 
     # Title above the vehicle.
     ld = float(c.get("LD", float("nan")))
-    title = (f"{view.label}\n\u03b1 = {view.alpha_deg:g}\u00b0   M = {_mach(view.mach)}   "
-             f"L/D = {ld:.3f}")
+    title = (f"{view.label}\n\u03b1 = {view.alpha_deg:g}\u00b0   M = {_mach(view.mach)}\n"
+             f"CL = {float(c['CL']):.3f}   CD = {float(c['CD']):.3f}   L/D = {ld:.3f}")
     dhi = placed.hi
     centre_x = 0.5 * (dlo[0] + dhi[0])
-    cmds += _label(f"{group}/labels/title", title, [centre_x, 0.0, dhi[2] + 2.2 * text],
-                   1.5 * text, (0.1, 0.1, 0.1))
+    cmds += _label(f"{group}/labels/title", title, [centre_x, 0.0, dhi[2] + 2.6 * title_text],
+                   1.1 * title_text, (0.1, 0.1, 0.1))
 
     shown = f"{len(dm.faces)} of {dm.full_faces} faces drawn"
     if dm.decimated:
         shown += " (decimated for display only)"
+    notes = "".join(f"; {n}" for n in view.notes)
     msg = (f"{view.label}: alpha={view.alpha_deg:g} deg, beta={view.beta_deg:g} deg, "
            f"Mach={_mach(view.mach)}, CL={float(c['CL']):.4f}, CD={float(c['CD']):.4f}, "
-           f"L/D={ld:.4f}, Cm={float(c['Cm']):.4f}; {shown}")
+           f"L/D={ld:.4f}, Cm={float(c['Cm']):.4f}; {shown}{notes}")
     return cmds, msg
 
 
@@ -830,6 +808,9 @@ def _tube_object(points: np.ndarray, point_rgb: np.ndarray, radius: float):
     pts = np.asarray(points, dtype=float)
     rgb = np.asarray(point_rgb, dtype=float)
     keep = ~np.isnan(rgb[:-1]).any(axis=1) & ~np.isnan(rgb[1:]).any(axis=1)
+    step = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    if len(step) > 2:  # a line in several pieces (it leaves and re-enters the body)
+        keep &= step <= 3.0 * max(float(np.median(step)), 1e-12)
     v, f, seg = _tube_mesh(pts, radius)
     mask = keep[seg]
     geom = mc.face_coloured_geometry(v, f[mask], rgb[seg[mask]])

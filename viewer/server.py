@@ -1,0 +1,290 @@
+"""Live mode: a meshcat server on loopback, run as a child process we own and stop.
+
+``python -m viewer.server`` is the server process (meshcat's ZMQ-to-websocket bridge, bound to
+127.0.0.1 only). :class:`LiveServer` starts it, sends it a scene and stops it:
+
+>>> with LiveServer(port=7000) as live:                     # doctest: +SKIP
+...     live.send(summary.commands)
+...     print(live.web_url)
+...     live.serve_forever()                                 # until Ctrl-C
+
+Why not ``meshcat.Visualizer``: its server listens on every interface, its ``close()`` is
+broken (the server process is left running) and its ``wait()`` blocks. Here the web server
+binds 127.0.0.1, the process is ended by its id (terminate, then kill after a grace period),
+and the server also exits by itself when its parent process goes away, so no orphan remains
+even if the parent is killed.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import selectors
+import subprocess
+import sys
+import time
+
+from geometry import validate
+
+__all__ = ["LiveServer", "PortInUseError", "DEFAULT_PORT", "LOOPBACK"]
+
+#: First port tried by live mode (meshcat's usual web port).
+DEFAULT_PORT = 7000
+#: Number of consecutive ports tried when the requested one is in use.
+PORT_ATTEMPTS = 20
+#: The only address the live server listens on.
+LOOPBACK = "127.0.0.1"
+
+
+class PortInUseError(ValueError):
+    """No free port in the range tried."""
+
+
+class LiveServer:
+    """A meshcat server child process on loopback.
+
+    Parameters
+    ----------
+    port : int
+        First web port tried; if it is in use the next ones are tried (``PORT_ATTEMPTS``),
+        and :attr:`note` says which port was taken instead.
+    fallback : bool
+        When False, a busy ``port`` is an error (:class:`PortInUseError`) instead.
+    timeout : float
+        Seconds to wait for the server to start (s).
+    """
+
+    def __init__(self, port: int = DEFAULT_PORT, *, fallback: bool = True,
+                 timeout: float = 20.0):
+        self.requested_port = validate.integer("port", port, 1, 65535)
+        attempts = PORT_ATTEMPTS if fallback else 1
+        env = dict(os.environ)
+        root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+        env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
+        env["PYTHONWARNINGS"] = "ignore"
+        self.process = subprocess.Popen(
+            [sys.executable, "-u", "-m", "viewer.server", "--port", str(self.requested_port),
+             "--attempts", str(attempts), "--parent", str(os.getpid())],
+            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, stdin=subprocess.DEVNULL,
+            env=env, start_new_session=True,
+        )
+        self.pid = self.process.pid
+        self._socket = None
+        try:
+            info = self._read_startup(timeout)
+            self.zmq_url = info["zmq_url"]
+            self.web_url = info["web_url"]
+            self.port = int(info["port"])
+            self._connect()
+        except BaseException:
+            self.stop()
+            raise
+
+    @property
+    def note(self) -> str:
+        """One line when the requested port was busy, else empty."""
+        if self.port == self.requested_port:
+            return ""
+        return f"port {self.requested_port} is in use; serving on port {self.port} instead"
+
+    def _read_startup(self, timeout: float) -> dict:
+        info: dict = {}
+        sel = selectors.DefaultSelector()
+        sel.register(self.process.stdout, selectors.EVENT_READ)
+        deadline = time.monotonic() + timeout
+        buf = b""
+        try:
+            while "web_url" not in info:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise RuntimeError(f"the viewer server did not start within {timeout:g} s")
+                if not sel.select(timeout=min(left, 0.5)):
+                    if self.process.poll() is not None:
+                        break
+                    continue
+                chunk = os.read(self.process.stdout.fileno(), 4096)
+                if not chunk:
+                    break
+                buf += chunk
+                while b"\n" in buf:
+                    line, buf = buf.split(b"\n", 1)
+                    key, _, value = line.decode("utf-8", "replace").strip().partition("=")
+                    if key == "error":
+                        raise PortInUseError(value)
+                    if value:
+                        info[key] = value
+        finally:
+            sel.close()
+        if "web_url" not in info:
+            code = self.process.poll()
+            raise RuntimeError(f"the viewer server exited before starting (exit status {code})")
+        return info
+
+    def _connect(self) -> None:
+        import zmq
+
+        self._context = zmq.Context.instance()
+        sock = self._context.socket(zmq.REQ)
+        sock.setsockopt(zmq.LINGER, 0)
+        sock.setsockopt(zmq.RCVTIMEO, 30_000)
+        sock.setsockopt(zmq.SNDTIMEO, 30_000)
+        sock.connect(self.zmq_url)
+        self._socket = sock
+
+    def send(self, commands) -> None:
+        """Send lowered meshcat commands (see :mod:`viewer._meshcat`) to the scene."""
+        from viewer import _meshcat as mc
+
+        for cmd in commands:
+            self._socket.send_multipart(
+                [cmd["type"].encode("utf-8"), cmd["path"].encode("utf-8"), mc.pack(cmd)])
+            reply = self._socket.recv()
+            if reply != b"ok":
+                raise RuntimeError(f"viewer server refused a command: {reply[:80]!r}")
+
+    def set_overlay(self, html: str) -> None:
+        """HTML shown over the live page (condition, coefficients, Cp range)."""
+        self._socket.send_multipart([b"aeroshell_overlay", b"", html.encode("utf-8")])
+        self._socket.recv()
+
+    def alive(self) -> bool:
+        """True while the server process runs."""
+        return self.process.poll() is None
+
+    def serve_forever(self, poll: float = 0.5) -> None:
+        """Block until the server process ends or Ctrl-C (``KeyboardInterrupt`` propagates)."""
+        while self.alive():
+            time.sleep(poll)
+
+    def stop(self, grace: float = 5.0) -> None:
+        """Stop the server process (terminate, then kill after ``grace`` s) and reap it."""
+        if self._socket is not None:
+            with contextlib.suppress(Exception):
+                self._socket.close(linger=0)
+            self._socket = None
+        proc = self.process
+        if proc.poll() is None:
+            with contextlib.suppress(ProcessLookupError):
+                proc.terminate()
+            try:
+                proc.wait(timeout=grace)
+            except subprocess.TimeoutExpired:
+                with contextlib.suppress(ProcessLookupError):
+                    proc.kill()
+                proc.wait(timeout=grace)
+        if proc.stdout is not None:
+            with contextlib.suppress(Exception):
+                proc.stdout.close()
+
+    def __enter__(self) -> LiveServer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
+
+# --------------------------------------------------------------------------- server process
+
+
+def _serve(port: int, attempts: int, parent: int) -> int:  # pragma: no cover - child process
+    import signal
+    import warnings
+
+    warnings.simplefilter("ignore")
+    import tornado.ioloop
+    import tornado.web
+    from meshcat.servers import zmqserver
+
+    class LoopbackApp(tornado.web.Application):
+        def listen(self, port, address=None, **kwargs):  # always loopback
+            return super().listen(port, address=LOOPBACK, **kwargs)
+
+    class PageHandler(tornado.web.RequestHandler):
+        """The meshcat page, with the aeroshell overlay injected."""
+
+        def initialize(self, bridge):
+            self.bridge = bridge
+
+        def get(self):
+            path = os.path.join(zmqserver.VIEWER_ROOT, zmqserver.VIEWER_HTML)
+            with open(path, encoding="utf-8") as f:
+                page = f.read()
+            overlay = getattr(self.bridge, "aeroshell_overlay", "")
+            page = page.replace("<title>MeshCat</title>", "<title>aeroshell</title>")
+            page = page.replace("</body>", overlay + "\n</body>", 1)
+            self.set_header("Cache-Control", "no-store")
+            self.write(page)
+
+    class Bridge(zmqserver.ZMQWebSocketBridge):
+        def make_app(self):
+            return LoopbackApp([
+                (r"/static/?", PageHandler, {"bridge": self}),
+                (r"/static/index\.html", PageHandler, {"bridge": self}),
+                (r"/static/(.*)", zmqserver.StaticFileHandlerNoCache,
+                 {"path": zmqserver.VIEWER_ROOT, "default_filename": zmqserver.VIEWER_HTML}),
+                (r"/", zmqserver.WebSocketHandler, {"bridge": self}),
+            ])
+
+        def handle_zmq(self, frames):
+            if frames[0] == b"aeroshell_overlay":
+                self.aeroshell_overlay = frames[2].decode("utf-8") if len(frames) > 2 else ""
+                self.zmq_socket.send(b"ok")
+                return
+            super().handle_zmq(frames)
+
+    import socket
+
+    import zmq
+
+    bridge = None
+    for p in range(port, min(port + attempts, 65536)):
+        probe = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            probe.bind((LOOPBACK, p))  # fails when anyone listens on p (any address)
+        except OSError:
+            continue
+        finally:
+            probe.close()
+        try:
+            bridge = Bridge(zmq_url=f"tcp://{LOOPBACK}:*", host=LOOPBACK, port=p)
+            break
+        except OSError:
+            continue
+    if bridge is None:
+        last = min(port + attempts, 65536) - 1
+        span = f"{port}" if last == port else f"{port}-{last}"
+        print(f"error=port {span} in use on {LOOPBACK}; choose another with --port", flush=True)
+        return 3
+    zmq_url = bridge.zmq_socket.getsockopt(zmq.LAST_ENDPOINT).decode("utf-8")
+    print(f"zmq_url={zmq_url}", flush=True)
+    print(f"port={bridge.fileserver_port}", flush=True)
+    print(f"web_url={bridge.web_url}", flush=True)
+
+    loop = tornado.ioloop.IOLoop.current()
+
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        loop.asyncio_loop.add_signal_handler(sig, loop.stop)
+
+    def watch_parent():
+        if os.getppid() != parent:
+            loop.stop()
+
+    tornado.ioloop.PeriodicCallback(watch_parent, 500).start()
+    loop.start()
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:  # pragma: no cover - child process
+    import argparse
+
+    ap = argparse.ArgumentParser(description="aeroshell viewer server (loopback only)")
+    ap.add_argument("--port", type=int, default=DEFAULT_PORT)
+    ap.add_argument("--attempts", type=int, default=PORT_ATTEMPTS)
+    ap.add_argument("--parent", type=int, default=os.getppid())
+    a = ap.parse_args(argv)
+    return _serve(a.port, max(1, a.attempts), a.parent)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
