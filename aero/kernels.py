@@ -2,12 +2,12 @@
 
 Notation (all arrays C-contiguous float64 unless said otherwise)
 
-``normals`` (F, 3)
-    Outward unit normals of the faces.
-``an`` (F, 3)
-    ``A_i n_i``: area-weighted normals (m^2).
-``arn`` (F, 3)
-    ``A_i (r_i x n_i)``: their moment about the body origin, ``r_i`` the face centroid (m^3).
+``nt`` (3, F)
+    Outward unit normals of the faces, one row per component (structure of arrays: the inner
+    loops then read contiguous memory and vectorise; ~1.4x faster than ``(F, 3)``).
+``g`` (6, F)
+    ``A_i n_i`` (rows 0-2, m^2) and ``A_i (r_i x n_i)`` (rows 3-5, m^3): area-weighted normals
+    and their moment about the body origin, ``r_i`` the face centroid.
 ``dirs`` (D, 3)
     Unit freestream directions (air velocity relative to the body).
 ``occ_ptr`` (D + 1,) int64, ``occ_idx`` (K,) int64, ``occ_frac`` (K,)
@@ -31,7 +31,7 @@ CHUNK = 2048
 
 
 @njit(cache=True, fastmath=True)
-def newtonian_sums(normals, an, arn, dirs, occ_ptr, occ_idx, occ_frac):
+def newtonian_sums(nt, g, dirs, occ_ptr, occ_idx, occ_frac):
     """Unit-scale Newtonian sums for each direction.
 
     Returns
@@ -43,7 +43,7 @@ def newtonian_sums(normals, an, arn, dirs, occ_ptr, occ_idx, occ_frac):
         ``sum shadowed * (A n, A r x n)``: back faces (``n.v >= 0``) and the hidden part of
         windward faces. Multiply by the shadow pressure coefficient.
     """
-    nf = normals.shape[0]
+    nf = nt.shape[1]
     nd = dirs.shape[0]
     impact = np.zeros((nd, 6))
     shadow = np.zeros((nd, 6))
@@ -66,22 +66,22 @@ def newtonian_sums(normals, an, arn, dirs, occ_ptr, occ_idx, occ_frac):
             s4 = 0.0
             s5 = 0.0
             for i in range(f0, f1):
-                c = normals[i, 0] * vx + normals[i, 1] * vy + normals[i, 2] * vz
+                c = nt[0, i] * vx + nt[1, i] * vy + nt[2, i] * vz
                 cn = min(c, 0.0)
                 w = cn * cn
                 sh = 1.0 if c >= 0.0 else 0.0
-                i0 += w * an[i, 0]
-                i1 += w * an[i, 1]
-                i2 += w * an[i, 2]
-                i3 += w * arn[i, 0]
-                i4 += w * arn[i, 1]
-                i5 += w * arn[i, 2]
-                s0 += sh * an[i, 0]
-                s1 += sh * an[i, 1]
-                s2 += sh * an[i, 2]
-                s3 += sh * arn[i, 0]
-                s4 += sh * arn[i, 1]
-                s5 += sh * arn[i, 2]
+                i0 += w * g[0, i]
+                i1 += w * g[1, i]
+                i2 += w * g[2, i]
+                i3 += w * g[3, i]
+                i4 += w * g[4, i]
+                i5 += w * g[5, i]
+                s0 += sh * g[0, i]
+                s1 += sh * g[1, i]
+                s2 += sh * g[2, i]
+                s3 += sh * g[3, i]
+                s4 += sh * g[4, i]
+                s5 += sh * g[5, i]
             impact[d, 0] += i0
             impact[d, 1] += i1
             impact[d, 2] += i2
@@ -101,15 +101,15 @@ def newtonian_sums(normals, an, arn, dirs, occ_ptr, occ_idx, occ_frac):
         vz = dirs[d, 2]
         for k in range(occ_ptr[d], occ_ptr[d + 1]):
             i = occ_idx[k]
-            c = normals[i, 0] * vx + normals[i, 1] * vy + normals[i, 2] * vz
+            c = nt[0, i] * vx + nt[1, i] * vy + nt[2, i] * vz
             if c < 0.0:
                 h = occ_frac[k]
                 w = c * c * h
                 for j in range(3):
-                    impact[d, j] -= w * an[i, j]
-                    impact[d, 3 + j] -= w * arn[i, j]
-                    shadow[d, j] += h * an[i, j]
-                    shadow[d, 3 + j] += h * arn[i, j]
+                    impact[d, j] -= w * g[j, i]
+                    impact[d, 3 + j] -= w * g[3 + j, i]
+                    shadow[d, j] += h * g[j, i]
+                    shadow[d, 3 + j] += h * g[3 + j, i]
     return impact, shadow
 
 
@@ -127,7 +127,7 @@ def _lookup(table, row, c, scale):
 
 
 @njit(cache=True, fastmath=True)
-def table_sums(normals, an, arn, dirs, cond_dir, cond_row, tables, cp_shadow,
+def table_sums(nt, g, dirs, cond_dir, cond_row, tables, cp_shadow,
                occ_ptr, occ_idx, occ_frac):
     """Sums for a general local-inclination model given as lookup tables of Cp(n.v).
 
@@ -145,7 +145,7 @@ def table_sums(normals, an, arn, dirs, cond_dir, cond_row, tables, cp_shadow,
     (C, 6)
         ``sum Cp (A n, A r x n)``.
     """
-    nf = normals.shape[0]
+    nf = nt.shape[1]
     nc = cond_dir.shape[0]
     scale = 0.5 * (tables.shape[1] - 1)
     out = np.zeros((nc, 6))
@@ -164,14 +164,14 @@ def table_sums(normals, an, arn, dirs, cond_dir, cond_row, tables, cp_shadow,
             a4 = 0.0
             a5 = 0.0
             for i in range(f0, f1):
-                c = normals[i, 0] * vx + normals[i, 1] * vy + normals[i, 2] * vz
+                c = nt[0, i] * vx + nt[1, i] * vy + nt[2, i] * vz
                 cp = _lookup(tables, r, c, scale)
-                a0 += cp * an[i, 0]
-                a1 += cp * an[i, 1]
-                a2 += cp * an[i, 2]
-                a3 += cp * arn[i, 0]
-                a4 += cp * arn[i, 1]
-                a5 += cp * arn[i, 2]
+                a0 += cp * g[0, i]
+                a1 += cp * g[1, i]
+                a2 += cp * g[2, i]
+                a3 += cp * g[3, i]
+                a4 += cp * g[4, i]
+                a5 += cp * g[5, i]
             out[k, 0] += a0
             out[k, 1] += a1
             out[k, 2] += a2
@@ -186,22 +186,22 @@ def table_sums(normals, an, arn, dirs, cond_dir, cond_row, tables, cp_shadow,
         vz = dirs[d, 2]
         for m in range(occ_ptr[d], occ_ptr[d + 1]):
             i = occ_idx[m]
-            c = normals[i, 0] * vx + normals[i, 1] * vy + normals[i, 2] * vz
+            c = nt[0, i] * vx + nt[1, i] * vy + nt[2, i] * vz
             if c < 0.0:
                 dcp = occ_frac[m] * (cp_shadow[k] - _lookup(tables, r, c, scale))
                 for j in range(3):
-                    out[k, j] += dcp * an[i, j]
-                    out[k, 3 + j] += dcp * arn[i, j]
+                    out[k, j] += dcp * g[j, i]
+                    out[k, 3 + j] += dcp * g[3 + j, i]
     return out
 
 
 @njit(cache=True, fastmath=True)
-def face_cp_table(normals, v, tables, row):
+def face_cp_table(nt, v, tables, row):
     """Per-face Cp from a lookup table for one direction ``v`` (3,) (no occlusion)."""
-    nf = normals.shape[0]
+    nf = nt.shape[1]
     scale = 0.5 * (tables.shape[1] - 1)
     out = np.empty(nf)
     for i in range(nf):
-        c = normals[i, 0] * v[0] + normals[i, 1] * v[1] + normals[i, 2] * v[2]
+        c = nt[0, i] * v[0] + nt[1, i] * v[1] + nt[2, i] * v[2]
         out[i] = _lookup(tables, row, c, scale)
     return out

@@ -9,11 +9,12 @@ from __future__ import annotations
 import numpy as np
 
 
-def newtonian_sums(normals, an, arn, dirs, occ_ptr, occ_idx, occ_frac, block_bytes=64 << 20):
+def newtonian_sums(nt, g6, dirs, occ_ptr, occ_idx, occ_frac, block_bytes=64 << 20):
     """See :func:`aero.kernels.newtonian_sums`."""
+    normals = nt.T
+    g = g6.T  # (F, 6) views
     nf = normals.shape[0]
     nd = dirs.shape[0]
-    g = np.hstack([an, arn])  # (F, 6)
     impact = np.empty((nd, 6))
     shadow = np.empty((nd, 6))
     step = max(1, int(block_bytes // (8 * max(nf, 1))))

@@ -143,15 +143,15 @@ def _check_mesh(mesh) -> None:
 class _Prepared:
     """Arrays of a mesh used by the kernels (cached on the mesh)."""
 
-    __slots__ = ("normals", "an", "arn", "areas", "centroids", "convex", "scale", "key")
+    __slots__ = ("normals", "nt", "g", "areas", "centroids", "convex", "scale", "key")
 
     def __init__(self, mesh) -> None:
         self.areas = np.ascontiguousarray(mesh.area_faces, dtype=float)
         self.normals = np.ascontiguousarray(mesh.face_normals, dtype=float)
         self.centroids = np.ascontiguousarray(mesh.triangles_center, dtype=float)
-        self.an = np.ascontiguousarray(self.normals * self.areas[:, None])
+        self.nt = np.ascontiguousarray(self.normals.T)  # (3, F) for the kernels
         rxn = np.cross(self.centroids, self.normals)
-        self.arn = np.ascontiguousarray(rxn * self.areas[:, None])
+        self.g = np.ascontiguousarray(np.vstack([self.nt, rxn.T]) * self.areas[None, :])
         self.convex = bool(mesh.is_convex)
         self.scale = float(np.linalg.norm(np.ptp(np.asarray(mesh.vertices), axis=0)))
         self.key = mesh_hash(mesh)
@@ -294,7 +294,7 @@ def surface_cp(
     cpb = flow.base_cp(m, gas.gamma, base)
     if model == "tangent-wedge":
         tab = flow.tangent_wedge_table(m, gas.gamma)[None, :]
-        cp = kernels.face_cp_table(prep.normals, v, tab, 0)
+        cp = kernels.face_cp_table(prep.nt, v, tab, 0)
     else:
         k = 2.0 if model == "newtonian" else flow.cp_max(m, gas.gamma)
         cp = np.where(c < 0.0, k * c * c, cpb)
@@ -398,7 +398,7 @@ def sweep(
         for d0, d1 in _batches(nd):
             cd = np.repeat(np.arange(d0, d1, dtype=np.int64), nm)
             cr = np.tile(np.arange(nm, dtype=np.int64), d1 - d0)
-            out = kernels.table_sums(prep.normals, prep.an, prep.arn, dirs, cd, cr, tables,
+            out = kernels.table_sums(prep.nt, prep.g, dirs, cd, cr, tables,
                                      cpb[cr], ptr, idx, frac)
             sums[:, d0:d1, :] = out.reshape(d1 - d0, nm, 6).transpose(1, 0, 2)
             if bar is not None:
@@ -408,7 +408,7 @@ def sweep(
         for d0, d1 in _batches(nd):
             sub_ptr = ptr[d0:d1 + 1] - ptr[d0]
             sl = slice(ptr[d0], ptr[d1])
-            imp, sh = kernels.newtonian_sums(prep.normals, prep.an, prep.arn, dirs[d0:d1],
+            imp, sh = kernels.newtonian_sums(prep.nt, prep.g, dirs[d0:d1],
                                              sub_ptr, idx[sl], frac[sl])
             sums[:, d0:d1, :] = k[:, None, None] * imp[None] + cpb[:, None, None] * sh[None]
             if bar is not None:
@@ -460,12 +460,12 @@ def loads(
     cpb = flow.base_cp(m, gas.gamma, base)
     if model == "tangent-wedge":
         tab = flow.tangent_wedge_table(m, gas.gamma)[None, :]
-        s = kernels.table_sums(prep.normals, prep.an, prep.arn, v[None, :],
+        s = kernels.table_sums(prep.nt, prep.g, v[None, :],
                                np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64), tab,
                                np.array([cpb]), ptr, idx, frac)[0]
     else:
         k = 2.0 if model == "newtonian" else flow.cp_max(m, gas.gamma)
-        imp, sh = kernels.newtonian_sums(prep.normals, prep.an, prep.arn, v[None, :],
+        imp, sh = kernels.newtonian_sums(prep.nt, prep.g, v[None, :],
                                          ptr, idx, frac)
         s = k * imp[0] + cpb * sh[0]
     return -s[:3], -s[3:]

@@ -12,9 +12,8 @@ def _random_faces(rng, nf):
     n /= np.linalg.norm(n, axis=1)[:, None]
     area = rng.uniform(0.01, 1.0, nf)
     r = rng.normal(size=(nf, 3))
-    an = n * area[:, None]
-    arn = np.cross(r, n) * area[:, None]
-    return n, an, arn
+    g = np.ascontiguousarray(np.hstack([n, np.cross(r, n)]).T * area[None, :])
+    return np.ascontiguousarray(n.T), g
 
 
 def _random_occlusion(rng, nd, nf):
@@ -34,36 +33,36 @@ def _random_occlusion(rng, nd, nf):
 @settings(max_examples=25, deadline=None)
 def test_newtonian_kernel_equals_numpy(seed, nf, nd):
     rng = np.random.default_rng(seed)
-    n, an, arn = _random_faces(rng, nf)
+    nt, g = _random_faces(rng, nf)
     dirs = flow.freestream_directions(rng.uniform(-3, 3, nd), rng.uniform(-1.5, 1.5, nd))
     occ = _random_occlusion(rng, nd, nf)
-    ki, ks = kernels.newtonian_sums(n, an, arn, dirs, *occ)
-    ni, ns = numpy_ref.newtonian_sums(n, an, arn, dirs, *occ)
-    scale = np.abs(an).sum() + np.abs(arn).sum()
+    ki, ks = kernels.newtonian_sums(nt, g, dirs, *occ)
+    ni, ns = numpy_ref.newtonian_sums(nt, g, dirs, *occ)
+    scale = np.abs(g).sum()
     np.testing.assert_allclose(ki, ni, atol=1e-11 * scale)
     np.testing.assert_allclose(ks, ns, atol=1e-11 * scale)
 
 
 def test_newtonian_kernel_explicit_loop():
     rng = np.random.default_rng(1)
-    n, an, arn = _random_faces(rng, 300)
+    nt, g = _random_faces(rng, 300)
     v = flow.freestream_directions([0.4], [0.1])
     ptr = np.array([0, 2], dtype=np.int64)
     idx = np.array([3, 7], dtype=np.int64)
     frac = np.array([0.5, 1.0])
-    imp, sh = kernels.newtonian_sums(n, an, arn, v, ptr, idx, frac)
+    imp, sh = kernels.newtonian_sums(nt, g, v, ptr, idx, frac)
     exp_i = np.zeros(6)
     exp_s = np.zeros(6)
     hidden = {3: 0.5, 7: 1.0}
     for i in range(300):
-        c = n[i] @ v[0]
-        g = np.concatenate([an[i], arn[i]])
+        c = nt[:, i] @ v[0]
+        gi = g[:, i]
         if c < 0:
             h = hidden.get(i, 0.0)
-            exp_i += (1 - h) * c * c * g
-            exp_s += h * g
+            exp_i += (1 - h) * c * c * gi
+            exp_s += h * gi
         else:
-            exp_s += g
+            exp_s += gi
     np.testing.assert_allclose(imp[0], exp_i, atol=1e-12)
     np.testing.assert_allclose(sh[0], exp_s, atol=1e-12)
 
@@ -73,22 +72,22 @@ def test_newtonian_kernel_explicit_loop():
 def test_table_kernel_reproduces_modified_newtonian(seed, nf):
     """A table holding Cp_max min(c,0)^2 plus a constant shadow value gives the same sums."""
     rng = np.random.default_rng(seed)
-    n, an, arn = _random_faces(rng, nf)
+    nt, g = _random_faces(rng, nf)
     dirs = flow.freestream_directions(rng.uniform(-3, 3, 4), rng.uniform(-1, 1, 4))
     occ = _random_occlusion(rng, 4, nf)
     cpm, cpb = 1.8, -0.02
     c = np.linspace(-1, 1, 20001)
     tab = np.where(c < 0, cpm * c * c, cpb)[None, :]
     cond = np.arange(4, dtype=np.int64)
-    out = kernels.table_sums(n, an, arn, dirs, cond, np.zeros(4, dtype=np.int64), tab,
+    out = kernels.table_sums(nt, g, dirs, cond, np.zeros(4, dtype=np.int64), tab,
                              np.full(4, cpb), *occ)
-    imp, sh = kernels.newtonian_sums(n, an, arn, dirs, *occ)
-    scale = np.abs(an).sum() + np.abs(arn).sum()
+    imp, sh = kernels.newtonian_sums(nt, g, dirs, *occ)
+    scale = np.abs(g).sum()
     np.testing.assert_allclose(out, cpm * imp + cpb * sh, atol=2e-6 * scale)
 
 
 def test_face_cp_table_interpolates_linearly():
     tab = np.linspace(-1, 1, 5)[None, :] * 2.0  # Cp = 2c
     n = np.array([[1.0, 0, 0], [0.6, 0.8, 0], [-0.28, 0.96, 0]])
-    cp = kernels.face_cp_table(n, np.array([1.0, 0, 0]), tab, 0)
+    cp = kernels.face_cp_table(np.ascontiguousarray(n.T), np.array([1.0, 0, 0]), tab, 0)
     np.testing.assert_allclose(cp, 2 * n[:, 0], atol=1e-12)
