@@ -11,10 +11,11 @@ exposed fraction. ``min_inclination`` (rad) optionally counts only faces incline
 that to the flow (a stricter "wetted" used to probe other definitions; default 0).
 
 The **backshell (non-wetted) area** is ``total - wetted``, the paper's
-``(s_total - s_wet)`` of Eq. (5). For a sphere-cone at ``|alpha| < 90 deg - half angle`` the
-whole forebody is wetted and nothing aft of the shoulder is (while ``|alpha|`` is below
-``90 deg - backshell half-angle``), so wetted = forebody area and non-wetted = the geometric
-backshell: the paper's 83.5 m² and 105.8 m² for the 10 m Pathfinder-like body.
+``(s_total - s_wet)`` of Eq. (5). For a sphere-cone the whole forebody is windward while
+``|alpha|`` is below the cone half-angle (70 deg) and nothing aft of the shoulder is while
+``|alpha|`` is below the backshell half-angle (46.63 deg, Pathfinder), so there wetted =
+forebody area and non-wetted = the geometric backshell: the paper's 83.5 m² and 105.8 m²
+for the 10 m Pathfinder-like body at -19.3 deg.
 :attr:`Areas.geometric_backshell_area` gives the area of the regions named ``backshell*``
 (aft of the largest diameter) when the mesh carries region tags.
 

@@ -21,11 +21,15 @@ CG trim line for a trim angle
     :func:`trim_line` clips the line to the interior of the vehicle (the CGs one can build).
 
 The line of action crosses the body axis at the axial centre of pressure
-``x_cp = -Cm_0 L / CN``. For a sphere-cone in Newtonian flow every face's normal meets the
-axis at a point that does not depend on ``alpha``, and both the nose and the cone carry
-normal force in a fixed ratio while the whole forebody is wetted (``|alpha|`` below
-``90 deg - half angle``), so ``x_cp`` is the same for all those angles (10.349 m for the
-paper's 10 m Pathfinder-like body: ``TrimLine.axis_crossing``).
+``x_cp = -Cm_0 L / CN``. For a body of revolution in Newtonian flow whose windward faces stay
+windward (no face changes side), the force and the moment are quadratic forms of the
+freestream direction, ``F = sum A (n.v)^2 n``: by axial symmetry ``CN`` and ``Cm_0`` are both
+proportional to ``sin(alpha) cos(alpha)``, so ``x_cp`` does not depend on ``alpha``. For a
+sphere-cone that holds while the forebody is wholly windward (``|alpha|`` below the cone
+half-angle, 70 deg) and the backshell wholly leeward (``|alpha|`` below the backshell
+half-angle, 46.63 deg for the Pathfinder-like body): ``x_cp`` = 10.352 m = 1.035 D for the
+paper's 10 m body at every ``|alpha| < 46.6 deg`` (``TrimLine.axis_crossing``; 10.351 m on
+the 0.2 m mesh), where ``Cm_alpha`` also vanishes (the neutral point).
 """
 
 from __future__ import annotations
