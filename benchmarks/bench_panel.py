@@ -84,18 +84,28 @@ print(t1 - t0, t2 - t1, t3 - t2)
 """
 
 _MEMORY_SNIPPET = r"""
-import resource, numpy as np
+import numpy as np
 from aero import kernels, numpy_ref
+
+
+def status(key):  # kB -> MiB, from /proc/self/status (VmRSS now, VmHWM peak)
+    with open("/proc/self/status") as fh:
+        for line in fh:
+            if line.startswith(key + ":"):
+                return int(line.split()[1]) / 1024.0
+
+
 nt = np.load({nt!r}); g = np.load({g!r}); dirs = np.load({dirs!r})
 occ = (np.zeros(dirs.shape[0] + 1, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0))
 kernels.newtonian_sums(nt[:, :10].copy(), g[:, :10].copy(), dirs[:1], occ[0][:2], occ[1], occ[2])
 numpy_ref.newtonian_sums(nt[:, :10].copy(), g[:, :10].copy(), dirs[:1], occ[0][:2], occ[1],
                          occ[2])
-base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+with open("/proc/self/clear_refs", "w") as fh:  # reset the peak (VmHWM) to the current RSS
+    fh.write("5")
+base = status("VmRSS")
 impl = kernels if {which!r} == "numba" else numpy_ref
 impl.newtonian_sums(nt, g, dirs, *occ)
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-print((peak - base) / 1024.0, base / 1024.0, (nt.nbytes + g.nbytes) / 2**20)
+print(status("VmHWM") - base, base, (nt.nbytes + g.nbytes) / 2**20)
 """
 
 
@@ -117,8 +127,8 @@ def compile_times() -> dict:
 
 
 def memory(mesh) -> dict:
-    """Max-RSS growth while one implementation runs 91 directions, in a fresh process that
-    holds only the face arrays (so the mesh build does not set the peak)."""
+    """Peak-RSS growth while one implementation runs 91 directions, in a fresh process that
+    holds only the face arrays (Linux: the peak is reset through ``/proc/self/clear_refs``)."""
     nt, g = _arrays(mesh)
     out = {}
     with tempfile.TemporaryDirectory() as tmp:
