@@ -14,6 +14,10 @@ from sizing import packaging as pk
 from sizing import scale_factors as sf
 
 
+def _fmt(v) -> str:
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
 def main() -> None:
     rows = []
 
@@ -22,8 +26,7 @@ def main() -> None:
             diff = f"{ours - paper:+.4g} ({100 * (ours - paper) / paper:+.2f} %)"
         else:
             diff = ""
-        fmt = (lambda v: f"{v:.4g}" if isinstance(v, float) else str(v))
-        rows.append(f"| {what} | {fmt(paper)} | {fmt(ours)} | {diff} | {note} |")
+        rows.append(f"| {what} | {_fmt(paper)} | {_fmt(ours)} | {diff} | {note} |")
 
     a_sc, a_el = math.radians(-19.3), math.radians(35.0)
     sc = shapes.pathfinder_like(10.0)
@@ -71,7 +74,8 @@ def main() -> None:
     v_h = shapes.Ellipsled().analytic()["volume"]
     v_c = cal.shape.analytic()["volume"]
     row("sphere-cone volume implied by Table 2, m^3", 247.2, v_sc,
-        f"max with a 105.8 m^2 backshell {pk.max_volume_with_backshell(msc, 105.8)['max_volume']:.1f};"
+        f"max with a 105.8 m^2 backshell "
+        f"{pk.max_volume_with_backshell(msc, 105.8)['max_volume']:.1f};"
         f" 247.2 needs >= {pk.min_backshell_area(msc, 247.2):.1f} m^2")
     row("ellipsled volume implied by Table 2, m^3", 2222.0, v_h,
         f"calibrated nose: {v_c:.1f}")
@@ -81,10 +85,10 @@ def main() -> None:
         row(f"Table 2 ellipsled {mt} t, kg/m^3", pe, pk.packaging_density(m, v_h),
             f"calibrated: {pk.packaging_density(m, v_c):.2f}")
     el = shapes.Ellipsled()
-    row("8 x 24 m at 20 t, kg/m^3", 17.6, pk.packaging_density(2e4, el.scaled(0.8).analytic()["volume"]),
-        f"calibrated: {pk.packaging_density(2e4, cal.shape.scaled(0.8).analytic()['volume']):.2f}")
-    row("6 x 18 m at 20 t, kg/m^3", 41.6, pk.packaging_density(2e4, el.scaled(0.6).analytic()["volume"]),
-        f"calibrated: {pk.packaging_density(2e4, cal.shape.scaled(0.6).analytic()['volume']):.2f}")
+    for s, paper, name in ((0.8, 17.6, "8 x 24"), (0.6, 41.6, "6 x 18")):
+        rho = pk.packaging_density(2e4, el.scaled(s).analytic()["volume"])
+        rho_c = pk.packaging_density(2e4, cal.shape.scaled(s).analytic()["volume"])
+        row(f"{name} m at 20 t, kg/m^3", paper, rho, f"calibrated: {rho_c:.2f}")
     for s, paper, name in ((1.0, 149.0, "10 x 30"), (0.6, 413.0, "6 x 18")):
         sh = cal.shape.scaled(s)
         b = pk.ballistic_coefficient_at(sh.build(0.4 * s), 2e4, a_el)
