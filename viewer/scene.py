@@ -257,8 +257,11 @@ def vehicle_view(mesh, alpha_deg: float, beta_deg: float = 0.0, mach: float = ma
 ALPHA_RANGE_DEG = (-180.0, 180.0)
 
 
-def check_alpha(alpha_deg: float) -> float:
-    """Validate an angle of attack (deg) against what the aerodynamic model supports."""
+def check_alpha(alpha_deg: float, name: str = "alpha_deg") -> float:
+    """Validate an angle of attack (deg) against what the aerodynamic model supports.
+
+    The panel solver (:mod:`aero.panel`) accepts ``-pi <= alpha <= pi``.
+    """
     lo, hi = ALPHA_RANGE_DEG
     try:
         from aero import panel
@@ -266,7 +269,7 @@ def check_alpha(alpha_deg: float) -> float:
         lo, hi = getattr(panel, "ALPHA_RANGE_DEG", (lo, hi))
     except ImportError:  # pragma: no cover
         pass
-    return validate.in_range("alpha_deg", alpha_deg, lo, hi, "deg")
+    return validate.in_range(name, alpha_deg, lo, hi, "deg")
 
 
 def _check_mach(mach: float) -> float:
@@ -423,8 +426,8 @@ def scene_commands(views: Sequence[VehicleView], *, max_faces: int = DEFAULT_MAX
                                        z_hi - z_lo, text)
     cmds += legend_cmds
     # Everything drawn, as points: the vehicles' boxes, the titles and the legends.
-    pts = [np.array([x, y, z]) for x in (total_lo[0], total_hi[0])
-           for y in (total_lo[1], total_hi[1]) for z in (total_lo[2], top)]
+    # (In the symmetry plane y = 0: the silhouettes seen from the side are about that wide.)
+    pts = [np.array([x, 0.0, z]) for x in (total_lo[0], total_hi[0]) for z in (total_lo[2], top)]
     pts = np.vstack(pts + legend_pts)
     centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
     centre[1] = 0.0
@@ -513,13 +516,13 @@ def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_
         stable = view.trim.is_stable()
         rgb_t = colours.cm_alpha_colours(view.trim.cm_alpha, cm_range, stable)
         cmds.append(mc.set_object(f"{body}/trim_line/cm_alpha",
-                                  _tube_object(pts, rgb_t, 1.6 * r)))
+                                  _tube_object(pts, rgb_t, 2.4 * r)))
         if np.any(~stable):
-            stripes = (np.arange(len(pts)) // 2) % 2 == 0
+            stripes = (np.arange(len(pts)) // 3) % 2 == 0
             rgb_u = np.where(stripes[:, None], colours.UNSTABLE_RGB, colours.UNSTABLE_STRIPE_RGB)
             rgb_u = np.where(stable[:, None], np.nan, rgb_u)
             cmds.append(mc.set_object(f"{body}/trim_line/unstable",
-                                      _tube_object(pts, rgb_u, 2.6 * r)))
+                                      _tube_object(pts, rgb_u, 3.6 * r)))
             unstable_pts = pts[~stable]
             mid = unstable_pts[len(unstable_pts) // 2]
             cmds += _label(f"{group}/labels/unstable", "unstable", R @ mid + [2.6 * text, 0, 0],
@@ -578,7 +581,7 @@ def _camera(points: np.ndarray, aspect: float = 1.5, fov_deg: float = 40.0) -> l
     p = np.asarray(points, dtype=float)
     depth = p @ d  # towards the camera
     need = np.maximum(np.abs(p @ right) / th, np.abs(p @ up) / tv) + depth
-    dist = 1.08 * float(np.max(need))
+    dist = 1.05 * float(np.max(need))
     pos = d * dist
     # The camera node is rotated +90 deg about x (three.js is y-up): world (X, Y, Z) is
     # (X, Z, -Y) in the camera's parent frame.

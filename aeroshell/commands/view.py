@@ -1,0 +1,169 @@
+"""``aeroshell view``: look at vehicles in a browser (meshcat), live or as one HTML page.
+
+Examples::
+
+    aeroshell view sphere_cone_10m --alpha=-19.3                 # live, until Ctrl-C
+    aeroshell view vehicle.stl --alpha=-19.3 --html vehicle.html # one self-contained page
+    aeroshell view sphere_cone_10m ellipsled_10x30 --html both.html  # side by side, at trim
+
+Flags
+-----
+``MESH ...``        mesh files (STL, OBJ, PLY, GLB, OFF; body frame, m) or built-in vehicle names
+                    (``sphere_cone_10m``, ``ellipsled_10x30``, ...); several are drawn side by side.
+``--alpha``         angle(s) of attack, deg: one for all or one per mesh (``-19.3,35``); a built-in
+                    vehicle defaults to its design trim angle. A negative value needs ``=``.
+``--beta``          sideslip, deg [0].  ``--mach`` Mach number [inf].  ``--gamma``, ``--model``.
+``--html PATH``     write one self-contained page (opens offline) and exit.
+``--port``          first web port of live mode [7000]; a busy port falls back to the next free
+                    one (said in one line) unless ``--strict-port``.
+``--max-faces``     largest face count drawn per vehicle [40000]; larger meshes are decimated for
+                    display only (the aerodynamics use the full mesh).
+``--no-trim``       do not draw the CG trim line.  ``--cg x,z`` CG marker (m).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import signal
+import sys
+from pathlib import Path
+
+from aeroshell.commands import _args
+
+
+def add_parser(subparsers) -> None:
+    from aero import flow
+    from viewer.scene import DEFAULT_MAX_FACES
+    from viewer.server import DEFAULT_PORT
+
+    p = subparsers.add_parser(
+        "view", help="view vehicles, Cp, forces and trim lines in a browser (meshcat)",
+        description="Draw vehicles coloured by Cp at a flight condition, with the freestream, "
+                    "lift/drag/resultant vectors, body axes, moment point and CG trim line; "
+                    "serve them live on 127.0.0.1 or write one self-contained HTML page.",
+        epilog="A negative angle needs the = form: --alpha=-19.3",
+    )
+    p.add_argument("meshes", metavar="MESH", nargs="+",
+                   help="mesh file(s) or built-in vehicle name(s)")
+    p.add_argument("--alpha", default=None,
+                   help="angle(s) of attack, deg: one, or one per MESH (a,b); built-in "
+                        "vehicles default to their trim angle")
+    p.add_argument("--beta", default="0", help="sideslip angle, deg [0]")
+    p.add_argument("--mach", default="inf", help="Mach number [inf]")
+    p.add_argument("--gamma", type=float, default=flow.Gas().gamma,
+                   help=f"ratio of specific heats [{flow.Gas().gamma:g}]")
+    p.add_argument("--model", default="modified-newtonian",
+                   help=f"pressure model: {', '.join(flow.MODELS)}")
+    p.add_argument("--html", default=None, metavar="PATH",
+                   help="write one self-contained HTML page and exit (static mode)")
+    p.add_argument("--port", type=int, default=DEFAULT_PORT,
+                   help=f"first web port of live mode [{DEFAULT_PORT}]")
+    p.add_argument("--strict-port", action="store_true",
+                   help="fail instead of falling back when --port is in use")
+    p.add_argument("--max-faces", type=int, default=DEFAULT_MAX_FACES,
+                   help=f"largest face count drawn per vehicle [{DEFAULT_MAX_FACES}]")
+    p.add_argument("--max-edge", type=float, default=None,
+                   help="resolution of built-in vehicles, m [the case's]")
+    p.add_argument("--no-trim", action="store_true", help="do not draw the CG trim line")
+    p.add_argument("--cg", default=None, help="CG marker x,z (m)")
+    p.add_argument("--title", default="aeroshell", help="page title")
+    p.set_defaults(run=run)
+
+
+def _alphas(args, vehicles) -> list[float]:
+    n = len(args.meshes)
+    if args.alpha is not None:
+        vals = _args.floats(args.alpha, "--alpha")
+        if vals.size == 1:
+            return [float(vals[0])] * n
+        if vals.size != n:
+            raise ValueError(f"--alpha has {vals.size} values for {n} meshes: give one or {n}")
+        return [float(a) for a in vals]
+    out = []
+    for name, v in zip(args.meshes, vehicles, strict=True):
+        if v is None or v.alpha_trim_deg is None:
+            raise ValueError(f"--alpha is required for {name!r} (it has no design trim angle)")
+        out.append(float(v.alpha_trim_deg))
+    return out
+
+
+def _mach(text: str) -> float:
+    t = str(text).strip().lower()
+    if t in ("inf", "infinity", "+inf"):
+        return math.inf
+    return float(_args.floats(t, "--mach")[0])
+
+
+def run(args: argparse.Namespace) -> int:
+    from aero.flow import Gas
+    from geometry import validate
+    from viewer import scene
+
+    # Check the cheap inputs before any mesh is built or analysed.
+    beta = float(_args.floats(args.beta, "--beta")[0])
+    validate.in_range("--beta", beta, -90.0, 90.0, "deg")
+    mach = _mach(args.mach)
+    validate.integer("--max-faces", args.max_faces, 100)
+    validate.integer("--port", args.port, 1, 65535)
+    if args.alpha is not None:
+        for a in _args.floats(args.alpha, "--alpha"):
+            scene.check_alpha(float(a), "--alpha")
+    gas = Gas(gamma=validate.number("--gamma", args.gamma))
+    cg = None
+    if args.cg is not None:
+        c = _args.floats(args.cg, "--cg")
+        if c.size not in (2, 3):
+            raise ValueError(f"--cg must be x,z or x,y,z in m, got {args.cg!r}")
+        cg = c
+
+    loaded = [_args.resolve_mesh(m, args.max_edge) for m in args.meshes]
+    meshes = [m for m, _ in loaded]
+    alphas = _alphas(args, [v for _, v in loaded])
+    views = []
+    for name, mesh, alpha in zip(args.meshes, meshes, alphas, strict=True):
+        label = Path(name).stem if Path(name).exists() else name
+        views.append(scene.vehicle_view(
+            mesh, alpha, beta, mach, model=args.model, label=label, gas=gas,
+            trim=None if args.no_trim else "auto", cg=cg))
+
+    if args.html:
+        summary = scene.write_html(views, args.html, title=args.title, max_faces=args.max_faces)
+        for line in summary.messages:
+            print(line)
+        size = Path(args.html).stat().st_size
+        print(f"aeroshell view: wrote {args.html} ({size / 1e6:.1f} MB, self-contained)")
+        return 0
+    return _live(views, args)
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def _live(views, args) -> int:
+    from viewer import scene
+    from viewer.server import LiveServer
+
+    summary = scene.scene_commands(views, max_faces=args.max_faces)
+    live = LiveServer(args.port, fallback=not args.strict_port)
+    try:
+        if live.note:
+            print(f"aeroshell view: {live.note}")
+        live.send(summary.commands)
+        live.set_overlay(summary.overlay_html)
+        for line in summary.messages:
+            print(line)
+        print(f"aeroshell view: serving {live.web_url} (loopback only); Ctrl-C to stop",
+              flush=True)
+        previous = signal.signal(signal.SIGTERM, _interrupt)  # `kill PID` stops cleanly too
+        try:
+            live.serve_forever()
+        except KeyboardInterrupt:
+            pass
+        finally:
+            signal.signal(signal.SIGTERM, previous)
+    finally:
+        live.stop()
+    print("aeroshell view: stopped the viewer server", file=sys.stderr)
+    return 0

@@ -1,0 +1,72 @@
+"""The static page, drawn by a real browser: headless Chromium renders it to a PNG and the
+vehicle must be in the picture, in its Cp colours.
+
+Chromium is a system package; ``.ci/run`` installs it. Without it the test is skipped on a
+developer machine but fails in CI (``CI`` set), so it can never silently not run there.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+
+from geometry import shapes
+from viewer import browser, colours, scene
+
+
+def _need_chromium() -> None:
+    if browser.find_chromium() is None:
+        msg = "chromium is not installed (apt-get install chromium)"
+        if os.environ.get("CI", "").strip().lower() not in ("", "0", "false", "no"):
+            pytest.fail(msg + ": the browser test must run in CI")
+        pytest.skip(msg)
+
+
+@pytest.fixture(scope="module")
+def cone_view():
+    mesh = shapes.pathfinder_like(10.0).build(max_edge=0.3)
+    return scene.vehicle_view(mesh, -19.3, label="10 m sphere-cone")
+
+
+def _pixels(png) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(Image.open(png).convert("RGB")).reshape(-1, 3).astype(int)
+
+
+def _matches(px: np.ndarray, palette: np.ndarray, tol: int = 3) -> np.ndarray:
+    """For each pixel, whether it is within ``tol`` (per channel) of a palette colour."""
+    from scipy.spatial import cKDTree
+
+    uniq, inverse = np.unique(px, axis=0, return_inverse=True)
+    d, _ = cKDTree(palette).query(uniq, p=np.inf)
+    return (d <= tol)[inverse.ravel()]
+
+
+def test_static_page_draws_the_vehicle_in_its_cp_colours(cone_view, tmp_path):
+    _need_chromium()
+    page = tmp_path / "cone.html"
+    summary = scene.write_html(cone_view, page)
+    png = browser.screenshot(page, tmp_path / "cone.png", width=900, height=600)
+    px = _pixels(png)
+    assert px.shape[0] == 900 * 600
+
+    # Not blank: many colours, not one flat background.
+    assert len(np.unique(px, axis=0)) > 200
+    assert px.std(axis=0).max() > 20
+
+    # The vehicle's own face colours (unlit, so drawn exactly) cover a large area: far more
+    # than the colour bar, which also holds these colours, could (~2 % of the window).
+    face_rgb = np.unique(np.round(
+        colours.cp_colours(cone_view.cp, summary.cp_range) * 255).astype(int), axis=0)
+    hit = _matches(px, face_rgb)
+    assert hit.mean() > 0.015, f"vehicle colours cover only {hit.mean():.2%} of the image"
+    # ... and both the stagnation region (high Cp) and the shadowed backshell (Cp = 0).
+    high = np.round(colours.cp_colours(np.array([0.9 * summary.cp_range[1]]),
+                                       summary.cp_range) * 255).astype(int)
+    zero = np.round(colours.cp_colours(np.array([0.0]), summary.cp_range) * 255).astype(int)
+    hot = face_rgb[np.linalg.norm(face_rgb - high, axis=1) < 60]
+    assert _matches(px, hot).sum() > 500
+    assert _matches(px, zero).sum() > 2000

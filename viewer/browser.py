@@ -1,0 +1,80 @@
+"""Render a viewer page to PNG with headless Chromium (for tests and the docs screenshots).
+
+Chromium is a system package (Debian ``chromium``), not a Python dependency; WebGL runs on the
+SwiftShader software renderer, so no GPU or display is needed.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import signal
+import subprocess
+import tempfile
+from pathlib import Path
+
+__all__ = ["find_chromium", "screenshot"]
+
+_NAMES = ("chromium", "chromium-browser", "google-chrome", "google-chrome-stable")
+
+
+def find_chromium() -> str | None:
+    """Path of a Chromium executable (``$CHROMIUM`` first), or None."""
+    env = os.environ.get("CHROMIUM")
+    if env and shutil.which(env):
+        return shutil.which(env)
+    for name in _NAMES:
+        path = shutil.which(name)
+        if path:
+            return path
+    return None
+
+
+def screenshot(page: str | os.PathLike, png: str | os.PathLike, *, width: int = 1200,
+               height: int = 800, budget_ms: int = 5000, timeout: float = 90.0) -> Path:
+    """Render ``page`` (a file path or URL) to ``png`` in headless Chromium.
+
+    Parameters
+    ----------
+    page : path or str
+        HTML file or ``http://127.0.0.1:...`` URL.
+    png : path
+        Output image.
+    width, height : int
+        Window size (px).
+    budget_ms : int
+        Virtual time given to the page to load and draw (ms).
+    timeout : float
+        Wall-clock limit (s); the browser's process group is killed beyond it.
+    """
+    exe = find_chromium()
+    if exe is None:
+        raise FileNotFoundError("chromium not found (Debian package 'chromium')")
+    url = str(page)
+    if "://" not in url:
+        url = Path(page).resolve().as_uri()
+    out = Path(png).resolve()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="aeroshell-chromium-") as profile:
+        args = [
+            exe, "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader", "--disable-background-networking",
+            "--disable-component-update", "--no-first-run", "--hide-scrollbars",
+            f"--user-data-dir={profile}", f"--virtual-time-budget={int(budget_ms)}",
+            f"--screenshot={out}", f"--window-size={int(width)},{int(height)}", url,
+        ]
+        proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                stdin=subprocess.DEVNULL, start_new_session=True)
+        try:
+            proc.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            raise RuntimeError(f"chromium did not finish within {timeout:g} s") from None
+        finally:
+            # The browser's helper processes share its session: end them all, by group id.
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    if not out.exists():
+        raise RuntimeError(f"chromium wrote no screenshot (exit status {proc.returncode})")
+    return out
