@@ -674,6 +674,9 @@ def write_html(views_or_meshes, path: str | os.PathLike,
     html = mc.static_page(summary.commands, title=title, overlay_html=summary.overlay_html)
     with atomic_path(path) as tmp:
         tmp.write_text(html, encoding="utf-8")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # an ordinary file, not the temporary file's 0600
     return summary
 
 
