@@ -241,6 +241,11 @@ def trim_points(
     if _is_table(source):
         if mesh is not None:
             check_inside(mesh, p)
+        if abs(p[1]) > 1e-9 * source.reference.length:
+            raise ValueError(
+                f"cg y = {p[1]:g} m is off the symmetry plane: trimming it needs a sideslip "
+                "solve, which needs a mesh source (pass the mesh instead of the table)"
+            )
         return _table_trims(source, p, alpha_range, beta, mach)
     body = source
     if mesh is not None and mesh is not body:

@@ -33,7 +33,8 @@ def add_parser(subparsers) -> None:
     p.add_argument("mesh", metavar="MESH", help="mesh file or built-in vehicle name")
     p.add_argument("--alpha", default=None, help="trim angle of attack, deg (trim line)")
     p.add_argument("--cg", default=None, help="centre of gravity x,y,z, m (trim angles)")
-    p.add_argument("--range", default="-90:90", help="alpha range for --cg, deg LOW:HIGH "
+    p.add_argument("--range", default="-90:90",
+                   help="alpha range for --cg, deg, written --range=LOW:HIGH "
                    "(default -90:90, or the whole table)")
     p.add_argument("--beta", type=float, default=0.0, help="sideslip, deg (default 0)")
     p.add_argument("--mach", type=float, default=math.inf, help="Mach number (default inf)")

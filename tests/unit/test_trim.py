@@ -127,6 +127,8 @@ def test_table_source_and_alpha_outside_the_table(sphere_cone, sc_line):
         trim.trim_line(sphere_cone, math.radians(20.0), table=tab)
     with pytest.raises(ValueError, match="outside the vehicle"):
         trim.trim_points(tab, (-3.0, 0.0, 0.0), mesh=sphere_cone)
+    with pytest.raises(ValueError, match="off the symmetry plane"):
+        trim.trim_points(tab, (x, 0.2, z))
     line = trim.trim_line(sphere_cone, A_SC, table=tab)
     assert line.axis_crossing == pytest.approx(sc_line.axis_crossing, rel=1e-6)
 
