@@ -61,6 +61,14 @@ class Calibration:
     evaluations: int
     coefficients: dict = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        _check_parameter(self.shape, self.parameter)
+        validate.number("value", self.value)
+        validate.number("ld", self.ld)
+        validate.number("target_ld", self.target_ld)
+        validate.in_range("alpha", self.alpha, -math.pi, math.pi, "rad")
+        validate.integer("evaluations", self.evaluations, 0)
+
     @property
     def alpha_deg(self) -> float:
         """Angle of attack of the calibration (deg)."""
