@@ -83,7 +83,11 @@ def test_table_kernel_reproduces_modified_newtonian(seed, nf):
                              np.full(4, cpb), *occ)
     imp, sh = kernels.newtonian_sums(nt, g, dirs, *occ)
     scale = np.abs(g).sum()
-    np.testing.assert_allclose(out, cpm * imp + cpb * sh, atol=2e-6 * scale)
+    # the table jumps from ~0 to cpb inside one grid step below c = 0: faces there may differ
+    step = 2.0 / (c.size - 1)
+    near = np.abs(dirs @ nt) < step  # (4, F)
+    bound = 2e-6 * scale + abs(cpb) * (near.astype(float) @ np.abs(g).T).max(axis=1)
+    assert np.all(np.abs(out - (cpm * imp + cpb * sh)) <= bound[:, None])
 
 
 def test_face_cp_table_interpolates_linearly():
