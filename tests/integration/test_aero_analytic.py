@@ -217,3 +217,27 @@ def test_tangent_wedge_on_slender_cone_is_between_wedge_limits(cone):
     wedge = float(flow.oblique_shock_cp(np.radians([20.0]), 10.0, GAS.gamma)[0][0])
     base_pm = float(flow.prandtl_meyer_cp(np.radians([90.0]), 10.0, GAS.gamma)[0])
     assert c["CA"] == pytest.approx(wedge - base_pm, rel=3e-3)
+
+
+@pytest.mark.parametrize("a_deg", [0.0, 10.0, 20.0])
+def test_occlusion_on_iad_vehicle_hides_torus_and_backshell_not_the_front(a_deg):
+    from geometry import shapes
+
+    m = shapes.IADVehicle().build()
+    names = m.metadata["region_names"]
+    reg = np.asarray(m.metadata["face_region"])
+    v = flow.freestream_direction(math.radians(a_deg), 0.0)
+    idx, frac = panel.occluded_faces(m, v)
+    wind = m.face_normals @ v < 0
+    hidden = {n: int((reg[idx] == i).sum()) for i, n in enumerate(names)}
+    windward = {n: int((wind & (reg == i)).sum()) for i, n in enumerate(names)}
+    for front in ("nose", "forebody", "iad_shell"):
+        assert hidden[front] == 0 and windward[front] > 0
+    # the inner half of the torus sits behind the shell; its outer half sees the flow
+    assert 0.3 * windward["torus"] < hidden["torus"] < 0.8 * windward["torus"]
+    # any windward backshell face is behind the 30 m IAD
+    sel = reg[idx] == names.index("backshell")
+    assert hidden["backshell"] == windward["backshell"] and np.all(frac[sel] == 1.0)
+    co = panel.coefficients(m, math.radians(a_deg))
+    cb = panel.coefficients(m, math.radians(a_deg), shadow="backface")
+    assert co["CA"] < cb["CA"] - 0.05
