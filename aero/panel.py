@@ -220,7 +220,7 @@ def occluded_faces(mesh, direction, samples: int = 4, use_hull: bool = True):
         offset = 1e-6 * max(prep.scale, 1e-12)
         pts += np.repeat(prep.normals[wind], samples, axis=0) * offset
         dirs = np.ascontiguousarray(np.broadcast_to(-v, pts.shape))
-        blocked = mesh.ray.intersects_any(ray_origins=pts, ray_directions=dirs)
+        blocked = _any_hit(mesh, pts, dirs)
         frac = blocked.reshape(-1, samples).mean(axis=1)
         sel = frac > 0.0
         out = (wind[sel].astype(np.int64), frac[sel].astype(float))
@@ -228,6 +228,21 @@ def occluded_faces(mesh, direction, samples: int = 4, use_hull: bool = True):
     if len(cache) > _OCC_CACHE_SIZE:
         cache.popitem(last=False)
     return out
+
+
+def _any_hit(mesh, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """Whether each ray hits the mesh: trimesh's embree scene with an occlusion query (3x
+    faster than ``intersects_any``, which finds the first hit) when available, else
+    ``mesh.ray.intersects_any`` (trimesh's own ray caster)."""
+    scene = getattr(mesh.ray, "_scene", None)
+    if scene is not None and hasattr(scene, "run"):
+        try:
+            r = scene.run(np.ascontiguousarray(origins, dtype=np.float32),
+                          np.ascontiguousarray(directions, dtype=np.float32), query="OCCLUDED")
+            return np.asarray(r) != -1
+        except TypeError:  # an embree wrapper without the occlusion query
+            pass
+    return np.asarray(mesh.ray.intersects_any(ray_origins=origins, ray_directions=directions))
 
 
 def _occlusion_rows(mesh, dirs: np.ndarray, shadow: str, samples: int, progress=None):

@@ -241,3 +241,15 @@ def test_occlusion_on_iad_vehicle_hides_torus_and_backshell_not_the_front(a_deg)
     co = panel.coefficients(m, math.radians(a_deg))
     cb = panel.coefficients(m, math.radians(a_deg), shadow="backface")
     assert co["CA"] < cb["CA"] - 0.05
+
+
+def test_occlusion_query_agrees_with_trimesh_intersects_any():
+    body = vb.shielded_boxes(max_edge=0.1)
+    rng = np.random.default_rng(3)
+    o = rng.uniform(-1.0, 4.0, (20000, 3))
+    d = rng.normal(size=(20000, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    fast = panel._any_hit(body, o, d)
+    ref = body.ray.intersects_any(ray_origins=o, ray_directions=d)
+    assert fast.mean() > 0.05
+    assert np.mean(fast == ref) > 0.9995  # float32 ties at edges only
