@@ -100,7 +100,8 @@ def face_coloured_geometry(vertices: np.ndarray, faces: np.ndarray,
 
 
 def mesh_object(geometry, *, color: int = 0xFFFFFF, vertex_colors: bool = False,
-                lit: bool = False, opacity: float = 1.0, on_top: bool = False, texture=None):
+                lit: bool = False, opacity: float = 1.0, on_top: bool = False, texture=None,
+                front_only: bool = False):
     """A meshcat ``Mesh`` object.
 
     Parameters
@@ -110,6 +111,9 @@ def mesh_object(geometry, *, color: int = 0xFFFFFF, vertex_colors: bool = False,
     on_top
         Drawn after the opaque objects and without depth test, so that it stays visible
         inside a closed vehicle (trim lines, CG, moment point).
+    front_only
+        Draw only the outward side of each face (a closed body with outward normals): the
+        inner side of a thin shell then never shows through its outer side.
     """
     kwargs = {}
     if on_top:
@@ -119,7 +123,7 @@ def mesh_object(geometry, *, color: int = 0xFFFFFF, vertex_colors: bool = False,
     material = material_cls(
         color=color, vertexColors=vertex_colors, opacity=opacity,
         transparent=True if (on_top or texture is not None or opacity < 1.0) else False,
-        map=texture, **kwargs,
+        map=texture, side=0 if front_only else 2, **kwargs,
     )
     return mg.Mesh(geometry, material)
 
@@ -161,9 +165,10 @@ def image_texture(png: bytes):
     return mg.ImageTexture(mg.PngImage(png))
 
 
-def perspective_camera(fov_deg: float = 40.0, aspect: float = 1.5, far: float = 5000.0):
-    """A perspective camera (vertical field of view in deg, far plane in m)."""
-    return mg.PerspectiveCamera(fov=fov_deg, aspect=aspect, near=0.05, far=far)
+def perspective_camera(fov_deg: float = 40.0, aspect: float = 1.5, near: float = 0.05,
+                       far: float = 5000.0):
+    """A perspective camera (vertical field of view in deg, near and far planes in m)."""
+    return mg.PerspectiveCamera(fov=fov_deg, aspect=aspect, near=near, far=far)
 
 
 def viewer_js() -> str:

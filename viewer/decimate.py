@@ -59,11 +59,20 @@ def display_mesh(vertices: np.ndarray, faces: np.ndarray, max_faces: int) -> Dis
         return DisplayMesh(v, f, np.arange(n_full), n_full)
     lo = v.min(axis=0)
     tri = v[f]
-    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    area = 0.5 * np.linalg.norm(cross, axis=1)
+    # Vertex normals, binned to the nearest of +-x, +-y, +-z: vertices of the two sides of a
+    # thin shell (an inflatable decelerator) never merge, so the back does not poke through.
+    vn = np.zeros_like(v)
+    for k in range(3):
+        np.add.at(vn, f[:, k], cross)
+    axis = np.argmax(np.abs(vn), axis=1)
+    side = np.take_along_axis(vn, axis[:, None], axis=1)[:, 0] >= 0
+    normal_bin = (2 * axis + side).astype(np.int64)
     # A cell of side h holds about h^2 of surface; a closed surface has ~2 faces per vertex.
     cell = np.sqrt(2.0 * area.sum() / max_faces)
     for _ in range(60):
-        key = np.floor((v - lo) / cell).astype(np.int64)
+        key = np.column_stack([np.floor((v - lo) / cell).astype(np.int64), normal_bin])
         _, inverse = np.unique(key, axis=0, return_inverse=True)
         inverse = inverse.ravel()
         nf = inverse[f]
@@ -79,5 +88,5 @@ def display_mesh(vertices: np.ndarray, faces: np.ndarray, max_faces: int) -> Dis
             nv /= np.maximum(counts, 1)[:, None]
             used, remap = np.unique(nf, return_inverse=True)
             return DisplayMesh(nv[used], remap.reshape(-1, 3), src, n_full)
-        cell *= 1.15
+        cell *= 1.08
     raise ValueError(f"max_faces={max_faces} is too small to draw this mesh")  # pragma: no cover

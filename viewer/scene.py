@@ -394,15 +394,19 @@ def scene_commands(views: Sequence[VehicleView], *, max_faces: int = DEFAULT_MAX
 
     placed = [_place(v) for v in views]
     scale = max(float(v.reference_length) for v in views)
+    # Label size from the vehicles alone; then each slot is widened to fit its title.
+    width = sum(float(p.hi[0] - p.lo[0]) for p in placed) + 0.4 * scale * (len(placed) - 1)
+    height = max(float(p.hi[2] - p.lo[2]) for p in placed)
+    text = max(0.06 * scale, 0.024 * max(width, 1.5 * height))  # label height, m
     x = 0.0
     for p in placed:
+        title_w = 3.3 * text * colours.text_picture(_title(p.view)).aspect  # 3 lines, 1.1 text
+        grow = max(0.0, 1.05 * title_w - float(p.hi[0] - p.lo[0]))
+        p.lo, p.hi = p.lo - [grow / 2, 0, 0], p.hi + [grow / 2, 0, 0]
         p.offset = x - p.lo[0]
-        x += (p.hi[0] - p.lo[0]) + 0.6 * scale
+        x += (p.hi[0] - p.lo[0]) + 0.4 * scale
     total_lo = np.min([p.lo + [p.offset, 0, 0] for p in placed], axis=0)
     total_hi = np.max([p.hi + [p.offset, 0, 0] for p in placed], axis=0)
-    width = total_hi[0] - total_lo[0]
-    height = total_hi[2] - total_lo[2]
-    text = max(0.06 * scale, 0.024 * max(width, 1.5 * height))  # label height, m
 
     cm_lows = [float(np.min(v.trim.cm_alpha)) for v in views if v.trim is not None]
     cm_range = (min(cm_lows + [-1e-3]), 0.0)
@@ -452,7 +456,8 @@ def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_
     dm: DisplayMesh = display_mesh(np.asarray(mesh.vertices), faces, max_faces)
     rgb = colours.cp_colours(cp[dm.source_face], cp_range)
     geom = mc.face_coloured_geometry(dm.vertices, dm.faces, rgb)
-    cmds.append(mc.set_object(f"{body}/vehicle", mc.mesh_object(geom, vertex_colors=True)))
+    cmds.append(mc.set_object(f"{body}/vehicle",
+                              mc.mesh_object(geom, vertex_colors=True, front_only=True)))
 
     L = float(view.reference_length)
     blo, bhi = np.asarray(mesh.bounds, dtype=float)
@@ -539,8 +544,7 @@ def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_
 
     # Title above the vehicle.
     ld = float(c.get("LD", float("nan")))
-    title = (f"{view.label}\n\u03b1 = {view.alpha_deg:g}\u00b0   M = {_mach(view.mach)}\n"
-             f"CL = {float(c['CL']):.3f}   CD = {float(c['CD']):.3f}   L/D = {ld:.3f}")
+    title = _title(view)
     dhi = placed.hi
     centre_x = 0.5 * (dlo[0] + dhi[0])
     cmds += _label(f"{group}/labels/title", title, [centre_x, 0.0, dhi[2] + 2.6 * title_text],
@@ -554,6 +558,13 @@ def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_
            f"Mach={_mach(view.mach)}, CL={float(c['CL']):.4f}, CD={float(c['CD']):.4f}, "
            f"L/D={ld:.4f}, Cm={float(c['Cm']):.4f}; {shown}{notes}")
     return cmds, msg
+
+
+def _title(view: VehicleView) -> str:
+    c = view.coefficients
+    ld = float(c.get("LD", float("nan")))
+    return (f"{view.label}\n\u03b1 = {view.alpha_deg:g}\u00b0   M = {_mach(view.mach)}\n"
+            f"CL = {float(c['CL']):.3f}   CD = {float(c['CD']):.3f}   L/D = {ld:.3f}")
 
 
 def _stage() -> list:
@@ -586,7 +597,10 @@ def _camera(points: np.ndarray, aspect: float = 1.5, fov_deg: float = 40.0) -> l
     # The camera node is rotated +90 deg about x (three.js is y-up): world (X, Y, Z) is
     # (X, Z, -Y) in the camera's parent frame.
     local = [float(pos[0]), float(pos[2]), float(-pos[1])]
-    camera = mc.perspective_camera(fov_deg=fov_deg, aspect=aspect, far=50.0 * dist)
+    # Near plane far enough out for depth precision: the two sides of a thin inflatable shell
+    # must not z-fight (dark back faces speckling the windward side).
+    camera = mc.perspective_camera(fov_deg=fov_deg, aspect=aspect, near=dist / 200.0,
+                                   far=20.0 * dist)
     return [
         mc.set_object("/Cameras/default/rotated", camera),
         mc.set_property("/Cameras/default/rotated/<object>", "position", local),
