@@ -1,42 +1,149 @@
 """``aeroshell demo``: the main job a new user runs first.
 
-It builds the paper's baseline vehicles into a folder and prints their summaries. Later
-stages (aerodynamic database, trim, sizing, the viewer page) add their steps here.
+It runs the pipeline on the paper's baseline vehicles: builds the meshes, calibrates the
+ellipsled's nose to L/D 0.68 at 35°, makes aerodynamic databases (α −30…60°, Mach 10, 20, ∞),
+CG trim lines with their plots, wetted/backshell areas and scale factors, packaging densities,
+and a browser page of the vehicles at trim; then prints the paper's numbers beside its own.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import json
+import math
 import sys
+import time
 from pathlib import Path
 
 from tqdm import tqdm
 
-from aeroshell import cases
+from aeroshell import pipeline
 from aeroshell.commands.mesh import format_summary
 from geometry import mesh as gmesh
-from geometry import shapes
+from geometry.files import atomic_path
+
+BLUNT = "sphere_cone_10m"
+SLENDER = "ellipsled_10x30"
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("demo", help="build the baseline vehicles and print their summaries",
-                       description=__doc__)
+    p = sub.add_parser("demo", help="run the pipeline on the paper's baseline vehicles",
+                       description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", default="demo_out", help="output folder [demo_out]")
     p.add_argument("--case", default="baseline", help="built-in case [baseline]")
+    p.add_argument("--no-page", action="store_true", help="skip the browser page")
+    p.add_argument("--quiet", action="store_true", help="print only the final comparison")
     p.set_defaults(run=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    case = cases.load(args.case)
     out = Path(args.out)
-    print(f"aeroshell demo: case {case.name!r} — {case.description}")
-    for name, v in tqdm(case.vehicles.items(), desc="meshes", unit="vehicle", file=sys.stderr):
-        mesh = shapes.build(v.shape, max_edge=v.max_edge)
-        path = gmesh.export(mesh, out / "meshes" / f"{name}.stl")
-        info = gmesh.summary(mesh)
-        if hasattr(v.shape, "properties"):
-            info["properties"] = v.shape.properties()
-        info["output"] = str(path)
-        tqdm.write(format_summary(info, title=name) + "\n", file=sys.stdout)
-    print(f"aeroshell demo: wrote {out}/")
+    t0 = time.perf_counter()
+    res = pipeline.DemoResult()
+    say = (lambda *a, **k: None) if args.quiet else (lambda *a, **k: tqdm.write(*a, **k))
+    steps = ["meshes", "calibration", "aero databases", "trim lines", "areas", "packaging",
+             "browser page"]
+    bar = tqdm(total=len(steps), desc="demo", unit="step", file=sys.stderr,
+               disable=args.quiet or None)
+
+    def step(name: str) -> None:
+        bar.set_postfix_str(name)
+
+    step("meshes")
+    built = pipeline.build_case(args.case, out)
+    if BLUNT not in built or SLENDER not in built:
+        raise ValueError(f"case {args.case!r} must define vehicles {BLUNT!r} and {SLENDER!r}")
+    for name, b in built.items():
+        info = gmesh.summary(b.mesh)
+        if hasattr(b.shape, "properties"):
+            info["properties"] = b.shape.properties()
+        say(format_summary(info, title=name) + "\n")
+        res.meshes[name] = info
+    bar.update()
+
+    step("calibration")
+    edge = built[SLENDER].shape.length / 120  # calibrate on the analysis mesh's resolution
+    cal = pipeline.calibrate_ellipsled(built[SLENDER].shape, max_edge=edge)
+    res.calibration = cal
+    sled = cal.shape.build(edge)
+    say(f"calibration: ellipsled nose_fineness = {cal.value:.4f} gives L/D {cal.ld:.4f} at "
+        f"{cal.alpha_deg:g} deg (reachable {cal.reachable[0]:.3f}..{cal.reachable[1]:.3f})\n")
+    bar.update()
+
+    analysis = {BLUNT: built[BLUNT].mesh, SLENDER: sled}
+    alphas = {BLUNT: built[BLUNT].alpha_trim_deg, SLENDER: built[SLENDER].alpha_trim_deg}
+
+    step("aero databases")
+    res.tables = pipeline.databases(analysis, out)
+    for name, t in res.tables.items():
+        say(f"aero: {name}: {len(t)} rows -> {out / 'aero' / (name + '.parquet')}")
+    bar.update()
+
+    step("trim lines")
+    res.trim = pipeline.trim_lines(analysis, alphas, out)
+    for name, line in res.trim.items():
+        n_unstable = int((~line.stable).sum())
+        say(f"trim: {name} at {line.alpha_deg:g} deg: L/D {line.coefficients['LD']:.4f}, "
+            f"axis crossing x = {line.axis_crossing:.3f} m, {len(line.points)} CG points, "
+            f"{n_unstable} statically unstable -> {out / 'trim' / (name + '.png')}")
+    bar.update()
+
+    step("areas")
+    res.areas, res.scale_factors = pipeline.areas_and_factors(
+        analysis[BLUNT], alphas[BLUNT], analysis[SLENDER], alphas[SLENDER])
+    bar.update()
+
+    step("packaging")
+    res.packaging = pipeline.packaging(analysis[BLUNT], analysis[SLENDER], alphas[SLENDER])
+    bar.update()
+
+    step("browser page")
+    if not args.no_page:
+        views = [(name, analysis[name], alphas[name]) for name in (BLUNT, SLENDER)]
+        res.page = pipeline.page(views, out)
+        for line in getattr(res.page, "messages", []):
+            say(f"view: {line}")
+        say(f"view: open {out / 'vehicles.html'} in a browser (works offline)")
+    bar.update()
+    bar.close()
+
+    rows = pipeline.comparison(res, BLUNT, SLENDER)
+    print()
+    print(f"{'quantity':<48} {'paper':>10} {'aeroshell':>11} {'diff':>8}")
+    for q, paper, ours in rows:
+        diff = (ours / paper - 1) * 100 if paper else math.nan
+        print(f"{q:<48} {paper:>10.4g} {ours:>11.4g} {diff:>+7.1f}%")
+    print("(differences in areas, volume and k factors are definitions, see meshes/README.md "
+          "and docs/trim_areas_sizing.md)")
+    _write_summary(out / "summary.json", res, rows)
+    print(f"\naeroshell demo: wrote {out}/ in {time.perf_counter() - t0:.1f} s")
     return 0
+
+
+def _write_summary(path: Path, res: pipeline.DemoResult, rows) -> None:
+    data = {
+        "meshes": res.meshes,
+        "calibration": res.calibration.as_dict(),
+        "trim": {k: v.as_dict() for k, v in res.trim.items()},
+        "areas": {k: dataclasses.asdict(v) for k, v in res.areas.items()},
+        "scale_factors": {"k_structure": res.scale_factors.k_structure,
+                          "k_backshell": res.scale_factors.k_backshell},
+        "volumes": res.packaging["volumes"],
+        "ballistic": res.packaging["ballistic"],
+        "comparison": [{"quantity": q, "paper": p, "aeroshell": o} for q, p, o in rows],
+    }
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps(data, indent=1, default=_json))
+
+
+def _json(o):
+    import numpy as np
+
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, np.generic):
+        return o.item()
+    if dataclasses.is_dataclass(o):
+        return dataclasses.asdict(o)
+    return str(o)

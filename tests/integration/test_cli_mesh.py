@@ -105,8 +105,24 @@ def test_console_script_exits_2_without_traceback(tmp_path):
     assert not (tmp_path / "x.stl").exists()
 
 
-def test_demo_builds_baseline(tmp_path, capsys):
+def test_demo_runs_the_pipeline(tmp_path, capsys):
+    """The main job: meshes, calibration, databases, trim lines, areas, page; the paper's
+    headline numbers come out of it (L/D 0.30 and 0.68, the 10.35 m axis crossing)."""
     code, out, _ = run(capsys, "demo", "--out", str(tmp_path))
     assert code == 0
     assert "sphere_cone_10m" in out and "ellipsled_10x30" in out
-    assert (tmp_path / "meshes" / "sphere_cone_10m.stl").exists()
+    for rel in ("meshes/sphere_cone_10m.stl", "aero/sphere_cone_10m.parquet",
+                "aero/ellipsled_10x30.parquet", "trim/sphere_cone_10m.png",
+                "trim/ellipsled_10x30.csv", "vehicles.html", "summary.json"):
+        assert (tmp_path / rel).stat().st_size > 0, rel
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    rows = {r["quantity"]: r for r in summary["comparison"]}
+    assert rows["L/D sphere-cone at -19.3 deg"]["aeroshell"] == pytest.approx(0.300, abs=0.002)
+    assert rows["L/D ellipsled at 35 deg (calibrated nose)"]["aeroshell"] == pytest.approx(
+        0.68, abs=0.002)
+    assert rows["trim line axis crossing sphere-cone, m"]["aeroshell"] == pytest.approx(
+        10.35, abs=0.01)
+    from aero.table import read_table
+
+    table = read_table(tmp_path / "aero" / "sphere_cone_10m.parquet")
+    assert len(table) == 91 * 3

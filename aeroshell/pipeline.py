@@ -1,0 +1,163 @@
+"""The end-to-end pipeline behind ``aeroshell demo``: shapes → aerodynamics → trim → areas and
+scale factors → packaging → browser page, each step a function that returns plain results.
+
+Every step writes its files through :func:`geometry.files.atomic_path` (directly or via the
+libraries below it), so an interrupted run leaves no partial file.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from aeroshell import cases
+from geometry import mesh as gmesh
+from geometry import shapes
+
+#: The paper's numbers the demo reports beside its own (Steinfeldt et al. 2009).
+PAPER = {
+    "ld_blunt": 0.30, "alpha_blunt_deg": -19.3,
+    "ld_slender": 0.68, "alpha_slender_deg": 35.0,
+    "s_wet_blunt": 83.5, "s_backshell_blunt": 105.8,
+    "s_wet_slender": 349.1, "s_nonwet_slender": 593.4,
+    "k_structure": 2.04, "k_backshell": 2.37,
+    "volume_blunt": 247.2, "volume_slender": 2222.0,
+    "beta_slender_20t": 149.0,
+}
+
+#: Mach numbers of the demo databases (the hypersonic limit and two flight values).
+DEMO_MACH = (10.0, 20.0, math.inf)
+
+
+@dataclass
+class Built:
+    """A case vehicle with its analysis mesh."""
+
+    name: str
+    shape: object
+    mesh: object
+    alpha_trim_deg: float | None
+
+
+@dataclass
+class DemoResult:
+    meshes: dict = field(default_factory=dict)
+    calibration: object = None
+    tables: dict = field(default_factory=dict)
+    trim: dict = field(default_factory=dict)
+    areas: dict = field(default_factory=dict)
+    scale_factors: object = None
+    packaging: dict = field(default_factory=dict)
+    page: object = None
+    comparison: list = field(default_factory=list)
+
+
+def build_case(case_name: str, out: Path) -> dict[str, Built]:
+    """Build every vehicle of a case and write it as STL under ``out/meshes``."""
+    case = cases.load(case_name)
+    built = {}
+    for name, v in case.vehicles.items():
+        mesh = shapes.build(v.shape, max_edge=v.max_edge)
+        gmesh.export(mesh, out / "meshes" / f"{name}.stl")
+        built[name] = Built(name, v.shape, mesh, v.alpha_trim_deg)
+    return built
+
+
+def calibrate_ellipsled(base: shapes.Ellipsled, target_ld: float = 0.68, alpha_deg: float = 35.0,
+                        max_edge: float = 0.5):
+    """The ellipsled's nose fineness for ``target_ld`` at ``alpha_deg`` (Newtonian limit)."""
+    from aero.calibrate import calibrate
+
+    return calibrate(base, "nose_fineness", target_ld, math.radians(alpha_deg),
+                     bracket=(0.5, 3.0), max_edge=max_edge)
+
+
+#: Angles of attack of the demo databases (deg).
+DEMO_ALPHA_DEG = tuple(np.arange(-30.0, 61.0, 1.0))
+
+
+def databases(meshes: dict, out: Path, alpha_deg=DEMO_ALPHA_DEG, mach=DEMO_MACH):
+    """Aerodynamic tables (α −30…60° × Mach) written as Parquet under ``out/aero``."""
+    from aero.table import build_table
+
+    tables = {}
+    for name, mesh in meshes.items():
+        t = build_table(mesh, alpha_deg, (0.0,), mach)
+        t.write(out / "aero" / f"{name}.parquet")
+        tables[name] = t
+    return tables
+
+
+def trim_lines(meshes: dict, alphas_deg: dict, out: Path) -> dict:
+    """CG trim lines at each vehicle's trim angle: PNG (like the paper's Fig. 2) and CSV."""
+    from aero.trim import trim_line
+    from aero.trim_plot import plot_trim_line
+    from geometry.files import atomic_path
+
+    lines = {}
+    for name, mesh in meshes.items():
+        line = trim_line(mesh, math.radians(alphas_deg[name]))
+        plot_trim_line(mesh, line, out / "trim" / f"{name}.png",
+                       title=f"{name}: CG trim line at α = {alphas_deg[name]:g}°")
+        with atomic_path(out / "trim" / f"{name}.csv") as tmp:
+            line.as_frame().to_csv(tmp, index=False)
+        lines[name] = line
+    return lines
+
+
+def areas_and_factors(blunt_mesh, alpha_blunt_deg, slender_mesh, alpha_slender_deg):
+    """Wetted / backshell areas at trim and the slender-body scale factors (Eqs. 3, 5)."""
+    from aero.areas import areas_at
+    from sizing.scale_factors import from_areas
+
+    blunt = areas_at(blunt_mesh, math.radians(alpha_blunt_deg))
+    slender = areas_at(slender_mesh, math.radians(alpha_slender_deg))
+    return {"blunt": blunt, "slender": slender}, from_areas(slender, blunt)
+
+
+def packaging(blunt_mesh, slender_mesh, alpha_slender_deg: float, mass: float = 20_000.0):
+    """Packaging densities (Table 2) and the slender body's ballistic coefficient at trim."""
+    from sizing.packaging import ballistic_coefficient_at, enclosed_volume, table2
+
+    volumes = {"sphere_cone": enclosed_volume(blunt_mesh),
+               "ellipsled": enclosed_volume(slender_mesh)}
+    beta = ballistic_coefficient_at(slender_mesh, mass, math.radians(alpha_slender_deg))
+    return {"volumes": volumes, "table2": table2(volumes), "ballistic": beta}
+
+
+def page(views: list[tuple[str, object, float]], out: Path):
+    """The browser page of the vehicles ``(label, mesh, alpha_deg)`` at their trims
+    (one self-contained HTML file)."""
+    from viewer.scene import vehicle_view, write_html
+
+    drawn = [vehicle_view(mesh, alpha, label=label) for label, mesh, alpha in views]
+    return write_html(drawn, out / "vehicles.html",
+                      title="aeroshell demo: baseline vehicles at trim")
+
+
+def comparison(res: DemoResult, blunt: str, slender: str) -> list[tuple[str, float, float]]:
+    """Rows ``(quantity, paper, aeroshell)`` of the demo's headline numbers."""
+    a = res.areas
+    return [
+        ("L/D sphere-cone at -19.3 deg", PAPER["ld_blunt"], res.trim[blunt].coefficients["LD"]),
+        ("L/D ellipsled at 35 deg (calibrated nose)", PAPER["ld_slender"],
+         res.trim[slender].coefficients["LD"]),
+        ("trim line axis crossing sphere-cone, m", 10.35, res.trim[blunt].axis_crossing),
+        ("s_wet sphere-cone at trim, m^2", PAPER["s_wet_blunt"], a["blunt"].wetted_area),
+        ("backshell sphere-cone, m^2", PAPER["s_backshell_blunt"],
+         a["blunt"].geometric_backshell_area),
+        ("s_wet ellipsled at trim, m^2", PAPER["s_wet_slender"], a["slender"].wetted_area),
+        ("s_total - s_wet ellipsled, m^2", PAPER["s_nonwet_slender"],
+         a["slender"].backshell_area),
+        ("k_structure", PAPER["k_structure"], res.scale_factors.k_structure),
+        ("k_backshell", PAPER["k_backshell"], res.scale_factors.k_backshell),
+        ("enclosed volume sphere-cone, m^3", PAPER["volume_blunt"],
+         res.packaging["volumes"]["sphere_cone"]),
+        ("enclosed volume ellipsled, m^3", PAPER["volume_slender"],
+         res.packaging["volumes"]["ellipsled"]),
+        ("ballistic coefficient ellipsled 20 t, kg/m^2", PAPER["beta_slender_20t"],
+         res.packaging["ballistic"]["ballistic_coefficient"]),
+    ]
