@@ -214,12 +214,8 @@ def occluded_faces(mesh, direction, samples: int = 4, use_hull: bool = True):
     if wind.size == 0:
         out = (np.zeros(0, dtype=np.int64), np.zeros(0))
     else:
-        bary = _SAMPLES[samples]
-        tri = np.asarray(mesh.triangles)[wind]  # (W, 3, 3)
-        pts = np.einsum("sk,wkj->wsj", bary, tri).reshape(-1, 3)
-        offset = 1e-6 * max(prep.scale, 1e-12)
-        pts += np.repeat(prep.normals[wind], samples, axis=0) * offset
-        dirs = np.ascontiguousarray(np.broadcast_to(-v, pts.shape))
+        pts = _ray_origins(mesh, prep, samples)[wind].reshape(-1, 3)
+        dirs = np.broadcast_to((-v).astype(np.float32), pts.shape)
         blocked = _any_hit(mesh, pts, dirs)
         frac = blocked.reshape(-1, samples).mean(axis=1)
         sel = frac > 0.0
@@ -228,6 +224,20 @@ def occluded_faces(mesh, direction, samples: int = 4, use_hull: bool = True):
     if len(cache) > _OCC_CACHE_SIZE:
         cache.popitem(last=False)
     return out
+
+
+def _ray_origins(mesh, prep: _Prepared, samples: int) -> np.ndarray:
+    """Sample points of every face, lifted off it along its normal by 1e-6 of the body size
+    (so a ray never hits its own face), ``(F, samples, 3)`` float32, cached on the mesh."""
+    key = f"aeroshell:ray_origins:{samples}"
+    pts = mesh._cache[key]
+    if pts is None:
+        tri = np.asarray(mesh.triangles)
+        pts = np.einsum("sk,fkj->fsj", _SAMPLES[samples], tri)
+        pts += prep.normals[:, None, :] * (1e-6 * max(prep.scale, 1e-12))
+        pts = pts.astype(np.float32)
+        mesh._cache[key] = pts
+    return pts
 
 
 def _any_hit(mesh, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
