@@ -152,6 +152,11 @@ class _Prepared:
         self.nt = np.ascontiguousarray(self.normals.T)  # (3, F) for the kernels
         rxn = np.cross(self.centroids, self.normals)
         self.g = np.ascontiguousarray(np.vstack([self.nt, rxn.T]) * self.areas[None, :])
+        if mesh.is_watertight and mesh.volume < 0.0:
+            raise ValueError(
+                "mesh normals point inward (closed mesh with negative volume): invert its faces "
+                "(trimesh: mesh.invert()) so that they point out of the body"
+            )
         self.convex = bool(mesh.is_convex)
         self.scale = float(np.linalg.norm(np.ptp(np.asarray(mesh.vertices), axis=0)))
         self.key = mesh_hash(mesh)

@@ -167,3 +167,30 @@ def test_tangent_wedge_table_has_expansion_lift_loss_at_finite_mach(sphere_cone)
     f = t.frame.set_index("mach")
     assert np.all(np.isfinite(f["CD"])) and np.all(f["CD"] > 0)
     assert f.loc[np.inf, "CL"] > 0
+
+
+def test_inward_normals_are_refused():
+    m = vb.sphere(subdivisions=2)
+    m.invert()
+    with pytest.raises(ValueError, match="normals point inward"):
+        panel.coefficients(m, 0.0)
+
+
+@pytest.mark.parametrize("b_deg", [5.0, 10.0, 25.0])
+def test_lateral_signs_with_a_vertical_fin(b_deg):
+    """A thin vertical fin aft of and above the moment point: weathercock stable (Cn_beta > 0)
+    and rolling away from the sideslip (Cl_beta < 0), with the Newtonian magnitudes."""
+    import trimesh
+
+    lf, hf, xf, zf = 2.0, 1.0, 5.0, 1.5
+    fin = trimesh.creation.box(extents=[lf, 1e-4, hf])
+    fin.apply_translation([xf, 0.0, zf])
+    ref = panel.Reference(1.0, 1.0)
+    b = math.radians(b_deg)
+    d = table.derivatives_at(fin, 0.0, b, np.inf, reference=ref, step=math.radians(0.05))
+    k = flow.cp_max(np.inf, 1.29) * lf * hf * math.sin(2 * b)
+    assert d["Cn_beta"] == pytest.approx(xf * k, rel=1e-5)
+    assert d["Cl_beta"] == pytest.approx(-zf * k, rel=1e-5)
+    c = panel.coefficients(fin, 0.0, b, reference=ref)
+    assert c["CY"] == pytest.approx(-flow.cp_max(np.inf, 1.29) * lf * hf * math.sin(b) ** 2)
+    assert c["CS"] < 0  # pushed to the left by a wind from the right
