@@ -28,6 +28,7 @@ from viewer import colours
 from viewer.decimate import DisplayMesh, display_mesh
 
 __all__ = [
+    "Attitude",
     "SceneSummary",
     "TrimLine",
     "VehicleView",
@@ -172,6 +173,46 @@ class VehicleView:
         pts = self.trim.xyz()
         centre = _centroid(self.mesh)
         return _nearest_on_polyline(pts, centre)
+
+
+@dataclass(frozen=True)
+class Attitude:
+    """Attitude history of a vehicle along a trajectory, for playback.
+
+    Attributes
+    ----------
+    time : (n,) float array, s
+        Increasing times.
+    alpha_deg, bank_deg : (n,) float arrays, deg
+        Angle of attack and bank angle (rotation of the lift vector about the velocity).
+    beta_deg : (n,) float array, deg, optional
+        Sideslip (0 when omitted).
+    duration : float
+        Length of the playback (s of wall-clock time) the history is stretched to.
+    """
+
+    time: np.ndarray
+    alpha_deg: np.ndarray
+    bank_deg: np.ndarray
+    beta_deg: np.ndarray | None = None
+    duration: float = 20.0
+
+    def checked(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(time, alpha, beta, bank)`` as validated float arrays (s, deg, deg, deg)."""
+        t = validate.finite_array("time", self.time, "s")
+        a = validate.finite_array("alpha_deg", self.alpha_deg, "deg")
+        s = validate.finite_array("bank_deg", self.bank_deg, "deg")
+        b = (np.zeros_like(t) if self.beta_deg is None
+             else validate.finite_array("beta_deg", self.beta_deg, "deg"))
+        if not (len(t) == len(a) == len(s) == len(b)) or len(t) < 2:
+            raise ValueError("time, alpha_deg, bank_deg (and beta_deg) must have the same "
+                             f"length >= 2, got {len(t)}, {len(a)}, {len(s)}, {len(b)}")
+        if np.any(np.diff(t) <= 0):
+            raise ValueError("time must be strictly increasing (s)")
+        for v in a:
+            check_alpha(float(v))
+        validate.positive("duration", self.duration, "s")
+        return t, a, b, s
 
 
 @dataclass(frozen=True)
@@ -363,7 +404,7 @@ def _vector_length(view: VehicleView) -> float:
 
 def scene_commands(views: Sequence[VehicleView], *, max_faces: int = DEFAULT_MAX_FACES,
                    cp_range: tuple[float, float] | None = None, root: str = "/aeroshell",
-                   ) -> SceneSummary:
+                   playback: dict[int, Attitude] | None = None) -> SceneSummary:
     """meshcat commands drawing ``views`` side by side (see the module docstring).
 
     Each vehicle is drawn in its wind frame: the flow comes from the left (``+x`` display)
@@ -379,6 +420,10 @@ def scene_commands(views: Sequence[VehicleView], *, max_faces: int = DEFAULT_MAX
     cp_range : (low, high), optional
         Cp colour-bar range; default: from min(0, smallest Cp) to the largest Cp over all
         views (one colour bar for all vehicles, so that they compare).
+    playback : dict of {view index: Attitude}, optional
+        Animate those vehicles' attitude (alpha, bank) along a trajectory (meshcat's
+        animation player, in the page's controls). The Cp colours and force vectors stay
+        those of the drawn condition; the force vectors turn with the bank angle.
     """
     views = list(views)
     if not views:
@@ -437,8 +482,58 @@ def scene_commands(views: Sequence[VehicleView], *, max_faces: int = DEFAULT_MAX
     centre[1] = 0.0
     cmds.append(mc.set_transform(root, _translation(-centre)))
     cmds += _camera(pts - centre)
+    if playback:
+        cmds.append(_playback(root, views, placed, playback))
+        messages.append(f"attitude playback for {len(playback)} vehicle(s)")
     overlay = _overlay(views, cp_range)
     return SceneSummary(cmds, cp_range, messages, overlay)
+
+
+def _rot_x(angle_deg: float) -> np.ndarray:
+    c, s = math.cos(math.radians(angle_deg)), math.sin(math.radians(angle_deg))
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def _quaternion_xyzw(R: np.ndarray) -> list[float]:
+    """Unit quaternion ``[x, y, z, w]`` (three.js order) of a rotation matrix."""
+    from scipy.spatial.transform import Rotation
+
+    return [float(q) for q in Rotation.from_matrix(R).as_quat()]
+
+
+def _playback(root: str, views, placed, playback: dict) -> dict:
+    """One ``set_animation`` command turning each body (and its force vectors) in time."""
+    fps = 30
+    animations = []
+    for i, att in playback.items():
+        i = validate.integer("playback index", i, 0, len(views) - 1)
+        t, a, b, bank = att.checked()
+        frames = (t - t[0]) / (t[-1] - t[0]) * float(att.duration) * fps
+        view, p = views[i], placed[i]
+        group = f"{root}/{i}-{_slug(view.label)}"
+        cg = view.cg_point()
+        pivot = p.rotation @ (cg if cg is not None else view.line_of_action_point())
+        body_keys, pos_keys, force_keys, force_pos = [], [], [], []
+        for k in range(len(t)):
+            Rb = _rot_x(bank[k])
+            R = Rb @ wind_rotation(a[k], b[k])
+            body_keys.append({"time": float(frames[k]), "value": _quaternion_xyzw(R)})
+            pos_keys.append({"time": float(frames[k]), "value": [0.0, 0.0, 0.0]})
+            # Force vectors: rotate with the bank about the (moving) CG.
+            moved = R @ (p.rotation.T @ pivot)
+            force_keys.append({"time": float(frames[k]), "value": _quaternion_xyzw(Rb)})
+            force_pos.append({"time": float(frames[k]),
+                              "value": [float(x) for x in (moved - Rb @ pivot)]})
+        animations.append({"path": f"{group}/body", "clip": {
+            "fps": fps, "name": "default", "tracks": [
+                {"name": ".quaternion", "type": "quaternion", "keys": body_keys},
+                {"name": ".position", "type": "vector3", "keys": pos_keys}]}})
+        animations.append({"path": f"{group}/forces", "clip": {
+            "fps": fps, "name": "default", "tracks": [
+                {"name": ".quaternion", "type": "quaternion", "keys": force_keys},
+                {"name": ".position", "type": "vector3", "keys": force_pos}]}})
+    return {"type": "set_animation", "animations": animations,
+            "options": {"play": True, "repetitions": 1}, "path": ""}
 
 
 def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_range,
@@ -646,9 +741,9 @@ def build_scene(views_or_meshes, alpha_deg: float | Sequence[float] | None = Non
     """Scene commands for views, or for meshes at ``alpha_deg`` (one angle or one each).
 
     Extra keyword arguments go to :func:`vehicle_view` (``beta_deg``, ``mach``, ``model``,
-    ``trim``) and :func:`scene_commands` (``max_faces``, ``cp_range``).
+    ``trim``) and :func:`scene_commands` (``max_faces``, ``cp_range``, ``playback``).
     """
-    scene_keys = {"max_faces", "cp_range"}
+    scene_keys = {"max_faces", "cp_range", "playback"}
     scene_kw = {k: kwargs.pop(k) for k in list(kwargs) if k in scene_keys}
     views = _as_views(views_or_meshes, alpha_deg, **kwargs)
     return scene_commands(views, **scene_kw)

@@ -139,3 +139,24 @@ def test_bad_input_is_a_value_error():
         scene.scene_commands([view])
     with pytest.raises(ValueError, match="trim line points"):
         scene.TrimLine(points=np.zeros((1, 2)), cm_alpha=np.zeros(1), alpha_deg=0.0).xyz()
+
+
+def test_attitude_playback_animates_body_and_forces():
+    att = scene.Attitude(time=[0.0, 50.0, 100.0], alpha_deg=[-19.3, -15.0, -10.0],
+                         bank_deg=[0.0, 45.0, 90.0], duration=6.0)
+    summary = scene.scene_commands([_fake_view()], playback={0: att})
+    anim = [c for c in summary.commands if c["type"] == "set_animation"]
+    assert len(anim) == 1 and anim[0]["options"]["play"]
+    paths = {a["path"] for a in anim[0]["animations"]}
+    assert paths == {"/aeroshell/0-test-body/body", "/aeroshell/0-test-body/forces"}
+    body = next(a for a in anim[0]["animations"] if a["path"].endswith("/body"))
+    quat = next(t for t in body["clip"]["tracks"] if t["name"] == ".quaternion")["keys"]
+    assert [k["time"] for k in quat] == [0.0, 90.0, 180.0]  # frames at 30 fps over 6 s
+    # the last key: bank 90 deg about the flow, then alpha = -10 deg
+    from scipy.spatial.transform import Rotation
+
+    R = Rotation.from_quat(quat[-1]["value"]).as_matrix()
+    expected = scene._rot_x(90.0) @ scene.wind_rotation(-10.0)
+    assert np.allclose(R, expected, atol=1e-9)
+    with pytest.raises(ValueError, match="increasing"):
+        scene.Attitude(time=[0, 0], alpha_deg=[0, 0], bank_deg=[0, 0]).checked()
