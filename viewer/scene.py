@@ -740,8 +740,9 @@ def build_scene(views_or_meshes, alpha_deg: float | Sequence[float] | None = Non
                 ) -> SceneSummary:
     """Scene commands for views, or for meshes at ``alpha_deg`` (one angle or one each).
 
-    Extra keyword arguments go to :func:`vehicle_view` (``beta_deg``, ``mach``, ``model``,
-    ``trim``) and :func:`scene_commands` (``max_faces``, ``cp_range``, ``playback``).
+    ``labels`` (one name, or one per vehicle) names the vehicles. Extra keyword arguments go
+    to :func:`vehicle_view` (``beta_deg``, ``mach``, ``model``, ``trim``, ``gas``) and
+    :func:`scene_commands` (``max_faces``, ``cp_range``, ``playback``).
     """
     scene_keys = {"max_faces", "cp_range", "playback"}
     scene_kw = {k: kwargs.pop(k) for k in list(kwargs) if k in scene_keys}
@@ -775,7 +776,9 @@ def write_html(views_or_meshes, path: str | os.PathLike,
     Examples
     --------
     >>> from viewer.scene import write_html                       # doctest: +SKIP
-    >>> write_html([cone, sled], "demo_out/vehicles.html", alpha_deg=[-19.3, 35.0])
+    >>> summary = write_html([cone, sled], "demo_out/vehicles.html", alpha_deg=[-19.3, 35.0],
+    ...                      labels=["10 m sphere-cone", "10 x 30 m ellipsled"])
+    >>> print("\n".join(summary.messages))
     """
     from geometry.files import atomic_path
 
@@ -789,12 +792,19 @@ def write_html(views_or_meshes, path: str | os.PathLike,
     return summary
 
 
-def _as_views(items, alpha_deg, **kwargs) -> list[VehicleView]:
+def _as_views(items, alpha_deg, labels=None, **kwargs) -> list[VehicleView]:
     if isinstance(items, VehicleView) or hasattr(items, "faces"):
         items = [items]
     items = list(items)
     if not items:
         raise ValueError("views_or_meshes must contain at least one vehicle")
+    if labels is None:
+        labels = [None] * len(items)
+    elif isinstance(labels, str):
+        labels = [labels] * len(items)
+    labels = list(labels)
+    if len(labels) != len(items):
+        raise ValueError(f"labels has {len(labels)} names for {len(items)} vehicles")
     if alpha_deg is None:
         alphas = [None] * len(items)
     elif np.ndim(alpha_deg) == 0:
@@ -804,13 +814,15 @@ def _as_views(items, alpha_deg, **kwargs) -> list[VehicleView]:
         if len(alphas) != len(items):
             raise ValueError(f"alpha_deg has {len(alphas)} values for {len(items)} vehicles")
     views = []
-    for item, a in zip(items, alphas, strict=True):
+    for item, a, name in zip(items, alphas, labels, strict=True):
         if isinstance(item, VehicleView):
+            if name is not None:
+                item.label = str(name)
             views.append(item)
         else:
             if a is None:
                 raise ValueError("alpha_deg is required to draw a mesh")
-            views.append(vehicle_view(item, a, **kwargs))
+            views.append(vehicle_view(item, a, label=name, **kwargs))
     return views
 
 

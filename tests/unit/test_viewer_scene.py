@@ -160,3 +160,15 @@ def test_attitude_playback_animates_body_and_forces():
     assert np.allclose(R, expected, atol=1e-9)
     with pytest.raises(ValueError, match="increasing"):
         scene.Attitude(time=[0, 0], alpha_deg=[0, 0], bank_deg=[0, 0]).checked()
+
+
+def test_write_html_from_meshes_with_labels(tmp_path):
+    from geometry import shapes
+
+    cone = shapes.pathfinder_like(10.0).build(max_edge=0.8)
+    out = tmp_path / "demo" / "vehicles.html"
+    summary = scene.write_html([cone], out, alpha_deg=-19.3, labels=["10 m sphere-cone"])
+    assert out.exists() and summary.messages[0].startswith("10 m sphere-cone: alpha=-19.3 deg")
+    assert "L/D=0.30" in summary.messages[0]  # the paper's 0.30 at -19.3 deg
+    with pytest.raises(ValueError, match="labels"):
+        scene.build_scene([cone], -19.3, labels=["a", "b"])
