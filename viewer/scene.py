@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -271,8 +272,11 @@ def vehicle_view(mesh, alpha_deg: float, beta_deg: float = 0.0, mach: float = ma
     kw = {} if gas is None else {"gas": gas}
     a, b = math.radians(alpha_deg), math.radians(beta_deg)
     ref = panel.reference_of(mesh)
-    cp = np.asarray(panel.surface_cp(mesh, a, beta=b, mach=mach, model=model, **kw), dtype=float)
-    coeffs = dict(panel.coefficients(mesh, a, b, mach, model, reference=ref, **kw))
+    with warnings.catch_warnings(record=True) as caught:  # e.g. Mach below the hypersonic
+        warnings.simplefilter("always")                   # range: one note, not a traceback
+        cp = np.asarray(panel.surface_cp(mesh, a, beta=b, mach=mach, model=model, **kw),
+                        dtype=float)
+        coeffs = dict(panel.coefficients(mesh, a, b, mach, model, reference=ref, **kw))
     name = label or str(getattr(mesh, "metadata", {}).get("name", "") or "vehicle")
     view = VehicleView(
         mesh=mesh, cp=cp, coefficients=coeffs, alpha_deg=alpha_deg, beta_deg=beta_deg,
@@ -280,11 +284,17 @@ def vehicle_view(mesh, alpha_deg: float, beta_deg: float = 0.0, mach: float = ma
         moment_point=np.asarray(ref.moment_point, dtype=float), label=name, model=model,
         cg=None if cg is None else np.asarray(cg, dtype=float),
     )
+    for w in caught:
+        note = f"warning: {w.message}"
+        if note not in view.notes:
+            view.notes.append(note)
     if isinstance(trim, TrimLine):
         view.trim = trim
     elif isinstance(trim, str) and trim == "auto":
         try:
-            view.trim = trim_line(view, gas=gas)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # already noted above
+                view.trim = trim_line(view, gas=gas)
         except ValueError as exc:  # e.g. the line misses the body at this alpha
             view.notes.append(f"no trim line: {exc}")
     elif trim is not None and hasattr(trim, "cm_alpha"):
