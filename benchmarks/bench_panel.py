@@ -8,8 +8,8 @@ Prints, for this machine:
 3. face-conditions per second at ~10^6 faces x 91 angles;
 4. peak memory (max RSS growth, in a fresh process per implementation);
 5. a full database (``build_table``) of a ~10^5-face vehicle over alpha -30...60 deg (1 deg)
-   x 8 Mach numbers, after compilation; also with the tangent-wedge model and, for a concave
-   body, with occlusion ray casting (uncached and cached).
+   x 8 Mach numbers, after compilation; also with the tangent-wedge model and, for the concave
+   30 m IAD vehicle, with occlusion ray casting (first run, and with the directions cached).
 
 Options: ``--quick`` (smaller meshes, for a smoke run), ``--json PATH`` (write the figures).
 """
@@ -235,15 +235,18 @@ def main(argv=None) -> int:
           f"{m['baseline_rss_MiB']:.0f} MiB); extra while solving 91 angles: numba "
           f"{m['numba_peak_extra_MiB']:.1f} MiB, numpy {m['numpy_peak_extra_MiB']:.1f} MiB")
 
-    from aero import testing
+    from geometry import shapes
 
     mesh_mid = _vehicle(mid)
-    concave = testing.shielded_boxes(max_edge=0.03 if not args.quick else 0.06)
+    res["kernel_mid"] = k = kernel_vs_numpy(mesh_mid)
+    print(f"modified Newtonian, {k['faces']} faces x {k['conditions']} angles: numba "
+          f"{k['numba_s'] * 1e3:.2f} ms, numpy {k['numpy_s'] * 1e3:.2f} ms -> {k['ratio']:.1f}x")
+    concave = shapes.IADVehicle().build(max_edge=None if not args.quick else 2.0)
     res["database"] = d = full_database(mesh_mid, concave)
     print(f"full database, {d['faces']} faces, {d['rows']} rows (91 alpha x 8 Mach): modified "
           f"Newtonian {d['modified_newtonian_s']:.3f} s, tangent-wedge {d['tangent_wedge_s']:.3f} s"
           f" (convex body: occlusion == back-face, no rays)")
-    print(f"  concave body, {d['concave_faces']} faces, occlusion by ray casting: first "
+    print(f"  IAD vehicle (concave), {d['concave_faces']} faces, occlusion ray casting: first "
           f"{d['concave_occlusion_first_s']:.2f} s, cached directions "
           f"{d['concave_occlusion_cached_s']:.3f} s")
     if args.json:
