@@ -163,9 +163,10 @@ class _Prepared:
 
 
 def _prepared(mesh) -> _Prepared:
-    _check_mesh(mesh)
-    p = mesh._cache["aeroshell:prepared"]
+    cache = getattr(mesh, "_cache", None)
+    p = cache["aeroshell:prepared"] if cache is not None else None
     if p is None:
+        _check_mesh(mesh)
         p = _Prepared(mesh)
         mesh._cache["aeroshell:prepared"] = p
     return p
