@@ -301,6 +301,12 @@ def vehicle_view(mesh, alpha_deg: float, beta_deg: float = 0.0, mach: float = ma
         view.trim = from_trim(trim)
     elif trim is not None:
         raise ValueError(f"trim must be a TrimLine, 'auto' or None; got {trim!r}")
+    if view.cg is not None and view.trim is not None:
+        cgp = view.cg_point()
+        off = float(np.linalg.norm(cgp - _nearest_on_polyline(view.trim.xyz(), cgp)))
+        if off > 0.01 * view.reference_length:
+            view.notes.append(f"the CG is {off:.3g} m off the trim line: it does not trim at "
+                              f"alpha = {alpha_deg:g} deg")
     return view
 
 
