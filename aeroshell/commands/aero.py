@@ -8,7 +8,9 @@ Example::
 
 Flags
 -----
-``MESH``            mesh file (STL, OBJ, PLY, GLB, OFF) in the body frame (m).
+``MESH``            mesh file (STL, OBJ, PLY, GLB, OFF) in the body frame (m), or the name of
+                    a built-in vehicle (``--max-edge`` sets its mesh size, m).
+``--max-edge``      mesh size (m) of a built-in vehicle.
 ``--alpha``         angles of attack, deg: ``START:STOP[:STEP]`` (inclusive) or ``a,b,c``;
                     a negative first value needs the ``=`` form: ``--alpha=-30:60:1``.
 ``--beta``          sideslip angles, deg (same forms). Default 0.
@@ -44,7 +46,10 @@ def add_parser(subparsers) -> None:
         "aero", help="hypersonic panel aerodynamics of a mesh: a CL/CD/Cm database",
         description="Newtonian-family panel aerodynamics of a mesh over alpha x beta x Mach.",
     )
-    p.add_argument("mesh", metavar="MESH", help="mesh file in the body frame (m)")
+    p.add_argument("mesh", metavar="MESH",
+                   help="mesh file in the body frame (m), or a built-in vehicle name")
+    p.add_argument("--max-edge", type=float, default=None,
+                   help="mesh size of a built-in vehicle (m)")
     p.add_argument("--alpha", default="-30:60:1",
                    help="angles of attack, deg: START:STOP[:STEP] or a,b,c (default -30:60:1)")
     p.add_argument("--beta", default="0", help="sideslip angles, deg (default 0)")
@@ -83,7 +88,6 @@ def _machs(text: str) -> np.ndarray:
 
 def run(args) -> int:
     from aero import flow, panel, table
-    from geometry import mesh as gmesh
     from geometry import validate
 
     alpha = _args.floats(args.alpha, "--alpha")
@@ -101,7 +105,7 @@ def run(args) -> int:
         validate.positive("--ref-length", args.ref_length, "m")
     point = _args.vector3(args.moment_ref, "--moment-ref") if args.moment_ref else None
 
-    body = gmesh.load(args.mesh)
+    body, _ = _args.resolve_mesh(args.mesh, args.max_edge)
     ref = panel.reference_of(body)
     ref = panel.Reference(
         area=ref.area if args.ref_area is None else args.ref_area,

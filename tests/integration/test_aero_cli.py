@@ -101,7 +101,16 @@ def test_unreadable_and_missing_mesh(tmp_path, capsys):
     assert "mesh" in capsys.readouterr().err
     assert not (tmp_path / "x.csv").exists()
     assert cli.main(["aero", str(tmp_path / "none.stl")]) == 2
-    assert "not found" in capsys.readouterr().err
+    assert "neither a mesh file nor a built-in vehicle" in capsys.readouterr().err
+
+
+def test_built_in_vehicle_by_name(capsys):
+    from aeroshell import cases
+
+    name = next(iter(cases.load("baseline").vehicles))
+    assert cli.main(["aero", name, "--alpha", "10", "--max-edge", "1.0", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    assert len(rows) == 1 and rows[0]["CD"] > 0
 
 
 def test_low_mach_warns_but_runs(stl, capsys):
