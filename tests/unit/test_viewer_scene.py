@@ -172,3 +172,14 @@ def test_write_html_from_meshes_with_labels(tmp_path):
     assert "L/D=0.30" in summary.messages[0]  # the paper's 0.30 at -19.3 deg
     with pytest.raises(ValueError, match="labels"):
         scene.build_scene([cone], -19.3, labels=["a", "b"])
+
+
+def test_nothing_below_the_viewer_imports_it():
+    import re
+    from pathlib import Path
+
+    root = Path(scene.__file__).resolve().parents[1]
+    pattern = re.compile(r"^\s*(from|import)\s+viewer\b", re.MULTILINE)
+    for floor in ("geometry", "aero", "trajectory"):
+        for path in (root / floor).rglob("*.py"):
+            assert not pattern.search(path.read_text(encoding="utf-8")), path
