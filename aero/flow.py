@@ -35,12 +35,16 @@ MACH_WARN = 5.0
 MACH_MIN = 1.0
 
 #: Pressure models understood by :func:`model_code` (names used by the CLI and the tables).
-MODELS = ("newtonian", "modified-newtonian", "tangent-wedge")
+MODELS = ("newtonian", "modified-newtonian", "tangent-wedge", "newtonian-pm")
+
+#: Models evaluated through Cp(n.v) lookup tables (:func:`model_table`).
+TABLE_MODELS = ("tangent-wedge", "newtonian-pm")
 
 #: Integer codes passed to the numba kernels.
 MODEL_NEWTONIAN = 0
 MODEL_MODIFIED = 1
 MODEL_TANGENT_WEDGE = 2
+MODEL_NEWTONIAN_PM = 3
 
 #: Number of points of the Cp(n.v) lookup tables of the tangent-wedge model.
 TABLE_POINTS = 4097
@@ -261,6 +265,25 @@ def tangent_wedge_table(mach: float, gamma: float, points: int = TABLE_POINTS) -
     cp[wind] = oblique_shock_cp(np.arcsin(-c[wind]), mach, gamma)[0]
     cp[~wind] = prandtl_meyer_cp(np.arcsin(c[~wind]), mach, gamma)
     return cp
+
+
+def newtonian_pm_table(mach: float, gamma: float, points: int = TABLE_POINTS) -> np.ndarray:
+    """Cp against ``c = n.v`` (as :func:`tangent_wedge_table`): modified Newtonian
+    ``Cp_max c^2`` on windward faces, Prandtl-Meyer expansion on leeward faces."""
+    c = np.linspace(-1.0, 1.0, points)
+    wind = c < 0.0
+    cp = np.empty(points)
+    cp[wind] = cp_max(mach, gamma) * c[wind] ** 2
+    cp[~wind] = prandtl_meyer_cp(np.arcsin(c[~wind]), mach, gamma)
+    return cp
+
+
+def model_table(model: str, mach: float, gamma: float) -> np.ndarray:
+    """The Cp(n.v) lookup table of a table model (:data:`TABLE_MODELS`)."""
+    validate.choice("model", model, TABLE_MODELS)
+    if model == "tangent-wedge":
+        return tangent_wedge_table(mach, gamma)
+    return newtonian_pm_table(mach, gamma)
 
 
 def base_cp(mach: float, gamma: float, base: str) -> float:

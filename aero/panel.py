@@ -14,6 +14,8 @@ Pressure models (``model=``)
 ``"tangent-wedge"``
     HABP-style: tangent wedge (weak oblique shock, blended to ``Cp_max`` beyond detachment) on
     windward faces, Prandtl-Meyer expansion from the freestream on leeward faces (0 at M = inf).
+``"newtonian-pm"``
+    Modified Newtonian on windward faces, Prandtl-Meyer expansion on leeward faces.
 
 Shadow (``shadow=``) and shadowed pressure (``base=``)
 ------------------------------------------------------
@@ -27,8 +29,8 @@ Shadow (``shadow=``) and shadowed pressure (``base=``)
     cannot occlude itself, so no rays are cast for it (``occlusion == backface`` exactly).
 Shadowed area carries ``Cp = 0`` by default (``base="zero"``: freestream pressure, the
 Newtonian convention); ``"vacuum"`` (``-2/(gamma M^2)``) and ``"one-over-m2"`` (``-1/M^2``)
-are base-pressure options. In the tangent-wedge model back faces get Prandtl-Meyer and only the
-occluded part of windward faces takes ``base``.
+are base-pressure options. In the Prandtl-Meyer models (tangent-wedge, newtonian-pm) back
+faces get the expansion and only the occluded part of windward faces takes ``base``.
 
 Coefficients
 ------------
@@ -323,8 +325,8 @@ def surface_cp(
     v = flow.freestream_direction(alpha, beta)
     c = prep.normals @ v
     cpb = flow.base_cp(m, gas.gamma, base)
-    if model == "tangent-wedge":
-        tab = flow.tangent_wedge_table(m, gas.gamma)[None, :]
+    if model in flow.TABLE_MODELS:
+        tab = flow.model_table(model, m, gas.gamma)[None, :]
         cp = kernels.face_cp_table(prep.nt, v, tab, 0)
     else:
         k = 2.0 if model == "newtonian" else flow.cp_max(m, gas.gamma)
@@ -424,8 +426,8 @@ def sweep(
     cpb = np.array([flow.base_cp(m, gas.gamma, base) for m in mv])
 
     sums = np.empty((nm, nd, 6))
-    if model == "tangent-wedge":
-        tables = np.stack([flow.tangent_wedge_table(m, gas.gamma) for m in mv])
+    if model in flow.TABLE_MODELS:
+        tables = np.stack([flow.model_table(model, m, gas.gamma) for m in mv])
         for d0, d1 in _batches(nd):
             cd = np.repeat(np.arange(d0, d1, dtype=np.int64), nm)
             cr = np.tile(np.arange(nm, dtype=np.int64), d1 - d0)
@@ -489,8 +491,8 @@ def loads(
     prep = _prepared(mesh)
     ptr, idx, frac = _occlusion_rows(mesh, v[None, :], shadow, samples)
     cpb = flow.base_cp(m, gas.gamma, base)
-    if model == "tangent-wedge":
-        tab = flow.tangent_wedge_table(m, gas.gamma)[None, :]
+    if model in flow.TABLE_MODELS:
+        tab = flow.model_table(model, m, gas.gamma)[None, :]
         s = kernels.table_sums(prep.nt, prep.g, v[None, :],
                                np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64), tab,
                                np.array([cpb]), ptr, idx, frac)[0]

@@ -253,3 +253,22 @@ def test_occlusion_query_agrees_with_trimesh_intersects_any():
     ref = body.ray.intersects_any(ray_origins=o, ray_directions=d)
     assert fast.mean() > 0.05
     assert np.mean(fast == ref) > 0.9995  # float32 ties at edges only
+
+
+def test_newtonian_pm_is_modified_newtonian_windward_and_expands_leeward(sphere_cone):
+    a = math.radians(-19.3)
+    v = flow.freestream_direction(a, 0.0)
+    c = sphere_cone.face_normals @ v
+    mn = panel.surface_cp(sphere_cone, a, mach=8.0, shadow="backface")
+    pm = panel.surface_cp(sphere_cone, a, mach=8.0, model="newtonian-pm", shadow="backface")
+    wind = c < -1e-3
+    np.testing.assert_allclose(pm[wind], mn[wind], rtol=2e-3, atol=1e-6)  # table interpolation
+    expected = flow.prandtl_meyer_cp(np.arcsin(np.clip(c[c > 1e-3], 0, 1)), 8.0, GAS.gamma)
+    np.testing.assert_allclose(pm[c > 1e-3], expected, rtol=1e-3, atol=1e-5)
+    # leeward suction adds drag on the backshell; at M = inf it is modified Newtonian again
+    c8 = panel.coefficients(sphere_cone, a, mach=8.0, model="newtonian-pm")
+    m8 = panel.coefficients(sphere_cone, a, mach=8.0)
+    assert c8["CD"] > m8["CD"]
+    ci = panel.coefficients(sphere_cone, a, mach=np.inf, model="newtonian-pm")
+    mi = panel.coefficients(sphere_cone, a, mach=np.inf)
+    assert ci["LD"] == pytest.approx(mi["LD"], rel=1e-4)
