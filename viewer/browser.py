@@ -32,7 +32,8 @@ def find_chromium() -> str | None:
 
 
 def screenshot(page: str | os.PathLike, png: str | os.PathLike, *, width: int = 1200,
-               height: int = 800, budget_ms: int = 5000, timeout: float = 90.0) -> Path:
+               height: int = 800, budget_ms: int = 5000, timeout: float = 60.0,
+               retries: int = 1) -> Path:
     """Render ``page`` (a file path or URL) to ``png`` in headless Chromium.
 
     Parameters
@@ -46,7 +47,9 @@ def screenshot(page: str | os.PathLike, png: str | os.PathLike, *, width: int = 
     budget_ms : int
         Virtual time given to the page to load and draw (ms).
     timeout : float
-        Wall-clock limit (s); the browser's process group is killed beyond it.
+        Wall-clock limit per attempt (s); the browser's process group is killed beyond it.
+    retries : int
+        Further attempts after a timed-out one (a cold first start can stall).
     """
     exe = find_chromium()
     if exe is None:
@@ -56,6 +59,19 @@ def screenshot(page: str | os.PathLike, png: str | os.PathLike, *, width: int = 
         url = Path(page).resolve().as_uri()
     out = Path(png).resolve()
     out.parent.mkdir(parents=True, exist_ok=True)
+    for attempt in range(retries + 1):
+        try:
+            return _shoot(exe, url, out, width, height, budget_ms, timeout)
+        except TimeoutError:
+            if attempt == retries:
+                raise RuntimeError(f"chromium did not finish within {timeout:g} s "
+                                   f"({retries + 1} attempts)") from None
+    raise AssertionError("unreachable")  # pragma: no cover
+
+
+def _shoot(exe: str, url: str, out: Path, width: int, height: int, budget_ms: int,
+           timeout: float) -> Path:
+    out.unlink(missing_ok=True)  # never mistake an old picture for a new one
     with tempfile.TemporaryDirectory(prefix="aeroshell-chromium-") as profile:
         args = [
             exe, "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
@@ -69,7 +85,7 @@ def screenshot(page: str | os.PathLike, png: str | os.PathLike, *, width: int = 
         try:
             proc.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
-            raise RuntimeError(f"chromium did not finish within {timeout:g} s") from None
+            raise TimeoutError from None
         finally:
             # The browser's helper processes share its session: end them all, by group id.
             with contextlib.suppress(ProcessLookupError, PermissionError):
