@@ -20,9 +20,10 @@ from geometry import tension_cone as tc
 from geometry.mesh import from_profile, sections_for
 from geometry.profiles import Segment
 
-#: Mars Pathfinder aeroshell ratios (Braun et al., J. Spacecraft Rockets 36(6), 1999;
-#: Spencer et al., AAS 98-146): 2.65 m diameter, 70° forebody, nose radius 0.6638 m
-#: (Rn/D = 0.25), shoulder radius 0.0662 m (Rs/D = 0.025), backshell cone 46.63°.
+#: Mars Pathfinder aeroshell ratios (Braun et al., "Mars Pathfinder six-degree-of-freedom
+#: entry analysis", J. Spacecraft Rockets 32(6), 1995; Spencer et al., AAS 98-146, 1998):
+#: 2.65 m diameter, 70° forebody, nose radius 0.6638 m (Rn/D ≈ 0.25), shoulder radius
+#: 0.0662 m (Rs/D ≈ 0.025), backshell cone 46.63°.
 PATHFINDER_RN_OVER_D = 0.25
 PATHFINDER_RS_OVER_D = 0.025
 PATHFINDER_BACKSHELL_HALF_ANGLE_DEG = 46.63
