@@ -96,6 +96,7 @@ def test_alpha_outside_the_model_range(tmp_path, capsys):
     assert len(err.splitlines()) == 1 and "--alpha" in err and "[-180, 180]" in err
 
 
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="checks processes with Linux /proc")
 def test_busy_port_falls_back_to_the_next_one_or_fails_in_one_line():
     port = _free_port()
     with _listening(port):
@@ -116,6 +117,7 @@ def test_strict_port_in_use_is_a_one_line_error(capsys):
     assert rc == 2 and len(err.splitlines()) == 1 and f"port {port} in use" in err
 
 
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="counts processes with Linux /proc")
 def test_live_mode_serves_over_loopback_and_stops_cleanly(tmp_path):
     port = _free_port()
     cmd = [sys.executable, "-m", "aeroshell.cli", "view", "ellipsled_10x30", "--port",
