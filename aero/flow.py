@@ -21,6 +21,7 @@ below 1 is an error (the Rayleigh pitot relation needs a normal shock).
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from dataclasses import dataclass
@@ -35,16 +36,17 @@ MACH_WARN = 5.0
 MACH_MIN = 1.0
 
 #: Pressure models understood by :func:`model_code` (names used by the CLI and the tables).
-MODELS = ("newtonian", "modified-newtonian", "tangent-wedge", "newtonian-pm")
+MODELS = ("newtonian", "modified-newtonian", "tangent-wedge", "tangent-cone", "newtonian-pm")
 
 #: Models evaluated through Cp(n.v) lookup tables (:func:`model_table`).
-TABLE_MODELS = ("tangent-wedge", "newtonian-pm")
+TABLE_MODELS = ("tangent-wedge", "tangent-cone", "newtonian-pm")
 
 #: Integer codes passed to the numba kernels.
 MODEL_NEWTONIAN = 0
 MODEL_MODIFIED = 1
 MODEL_TANGENT_WEDGE = 2
-MODEL_NEWTONIAN_PM = 3
+MODEL_TANGENT_CONE = 3
+MODEL_NEWTONIAN_PM = 4
 
 #: Number of points of the Cp(n.v) lookup tables of the tangent-wedge model.
 TABLE_POINTS = 4097
@@ -267,6 +269,105 @@ def tangent_wedge_table(mach: float, gamma: float, points: int = TABLE_POINTS) -
     return cp
 
 
+@functools.lru_cache(maxsize=64)
+def taylor_maccoll(mach: float, gamma: float, n_beta: int = 400,
+                   step_deg: float = 0.05) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Exact conical flow (Taylor-Maccoll) over a range of shock angles.
+
+    For each shock angle ``beta`` (from just above the Mach angle to 89.5 deg) the flow behind
+    the conical shock is integrated (RK4, ``step_deg``, all shock angles at once) inwards to
+    the cone surface, where the polar velocity vanishes. ``mach = inf`` is taken as 1e6.
+
+    Returns
+    -------
+    (beta, cone_angle, cp) : arrays (rad, rad, -)
+        The weak branch only, with ``cone_angle`` increasing up to the detachment angle (its
+        last value); ``cp`` is the cone-surface pressure coefficient.
+    """
+    g = float(gamma)
+    m = 1e6 if math.isinf(mach) else float(mach)
+    mu = math.asin(1.0 / m)
+    beta = np.linspace(mu + math.radians(0.05), math.radians(89.5), n_beta)
+    m1n2 = (m * np.sin(beta)) ** 2
+    m2n2 = (1.0 + 0.5 * (g - 1.0) * m1n2) / (g * m1n2 - 0.5 * (g - 1.0))
+    turn = np.arctan(2.0 / np.tan(beta) * (m1n2 - 1.0) / (m * m * (g + np.cos(2 * beta)) + 2.0))
+    m2sq = m2n2 / np.sin(beta - turn) ** 2
+    vmax = (2.0 / ((g - 1.0) * m2sq) + 1.0) ** -0.5  # V / V_max behind the shock
+    vr = vmax * np.cos(beta - turn)
+    vt = -vmax * np.sin(beta - turn)
+    th = beta.copy()
+    k = 0.5 * (g - 1.0)
+    h = -math.radians(step_deg)
+
+    def rhs(t, r, s):
+        a = k * (1.0 - r * r - s * s)
+        return s, (s * s * r - a * (2.0 * r + s / np.tan(t))) / (a - s * s)
+
+    done = np.zeros(beta.size, dtype=bool)
+    cone = np.full(beta.size, np.nan)
+    vr_c = np.full(beta.size, np.nan)
+    for _ in range(int(0.5 * math.pi / -h) + 10):
+        idx = np.flatnonzero(~done)
+        if idx.size == 0:
+            break
+        t, r, s = th[idx], vr[idx], vt[idx]
+        k1r, k1s = rhs(t, r, s)
+        k2r, k2s = rhs(t + 0.5 * h, r + 0.5 * h * k1r, s + 0.5 * h * k1s)
+        k3r, k3s = rhs(t + 0.5 * h, r + 0.5 * h * k2r, s + 0.5 * h * k2s)
+        k4r, k4s = rhs(t + h, r + h * k3r, s + h * k3s)
+        r2 = r + h / 6.0 * (k1r + 2.0 * k2r + 2.0 * k3r + k4r)
+        s2 = s + h / 6.0 * (k1s + 2.0 * k2s + 2.0 * k3s + k4s)
+        cross = (s2 >= 0.0) | (t + h <= 1e-4)
+        w = np.where(cross, s / np.where(cross, s - s2, 1.0), 0.0)  # to v_theta = 0
+        hit = idx[cross]
+        cone[hit] = (t + w * h)[cross]
+        vr_c[hit] = (r + w * (r2 - r))[cross]
+        done[hit] = True
+        go = idx[~cross]
+        th[go], vr[go], vt[go] = (t + h)[~cross], r2[~cross], s2[~cross]
+    mc2 = 2.0 / ((g - 1.0) * (1.0 / vr_c ** 2 - 1.0))
+    p2 = 1.0 + 2.0 * g / (g + 1.0) * (m1n2 - 1.0)
+    pc = p2 * ((1.0 + k * m2sq) / (1.0 + k * mc2)) ** (g / (g - 1.0))
+    cp = (pc - 1.0) * 2.0 / (g * m * m)
+    ok = np.isfinite(cone) & np.isfinite(cp)
+    beta, cone, cp = beta[ok], cone[ok], cp[ok]
+    imax = int(np.argmax(cone))
+    out = (beta[: imax + 1], cone[: imax + 1], cp[: imax + 1])
+    for a in out:
+        a.setflags(write=False)
+    return out
+
+
+def tangent_cone_cp(delta: np.ndarray, mach: float, gamma: float) -> tuple[np.ndarray, float]:
+    """Tangent-cone pressure coefficient for surface inclinations ``delta`` (rad, >= 0).
+
+    The surface pressure of the exact circular cone of half-angle ``delta``
+    (:func:`taylor_maccoll`); beyond the cone's detachment angle blended to ``Cp_max`` as in
+    :func:`oblique_shock_cp`. Returns ``Cp(delta)`` and the detachment angle (rad).
+    """
+    _, cone, cpc = taylor_maccoll(float(mach), float(gamma))
+    d = np.asarray(delta, dtype=float)
+    th = np.concatenate([[0.0], cone])
+    cps = np.concatenate([[0.0], cpc])
+    det, cp_d = float(cone[-1]), float(cpc[-1])
+    cp = np.interp(np.minimum(d, det), th, cps)
+    cpm = cp_max(mach, gamma)
+    sd2 = math.sin(det) ** 2
+    blend = cp_d + (cpm - cp_d) * (np.sin(d) ** 2 - sd2) / (1.0 - sd2)
+    return np.where(d > det, blend, cp), det
+
+
+def tangent_cone_table(mach: float, gamma: float, points: int = TABLE_POINTS) -> np.ndarray:
+    """Cp against ``c = n.v`` (as :func:`tangent_wedge_table`): tangent cone windward,
+    Prandtl-Meyer leeward."""
+    c = np.linspace(-1.0, 1.0, points)
+    wind = c < 0.0
+    cp = np.empty(points)
+    cp[wind] = tangent_cone_cp(np.arcsin(-c[wind]), mach, gamma)[0]
+    cp[~wind] = prandtl_meyer_cp(np.arcsin(c[~wind]), mach, gamma)
+    return cp
+
+
 def newtonian_pm_table(mach: float, gamma: float, points: int = TABLE_POINTS) -> np.ndarray:
     """Cp against ``c = n.v`` (as :func:`tangent_wedge_table`): modified Newtonian
     ``Cp_max c^2`` on windward faces, Prandtl-Meyer expansion on leeward faces."""
@@ -283,6 +384,8 @@ def model_table(model: str, mach: float, gamma: float) -> np.ndarray:
     validate.choice("model", model, TABLE_MODELS)
     if model == "tangent-wedge":
         return tangent_wedge_table(mach, gamma)
+    if model == "tangent-cone":
+        return tangent_cone_table(mach, gamma)
     return newtonian_pm_table(mach, gamma)
 
 

@@ -14,6 +14,9 @@ Pressure models (``model=``)
 ``"tangent-wedge"``
     HABP-style: tangent wedge (weak oblique shock, blended to ``Cp_max`` beyond detachment) on
     windward faces, Prandtl-Meyer expansion from the freestream on leeward faces (0 at M = inf).
+``"tangent-cone"``
+    The surface pressure of the exact (Taylor-Maccoll) cone of the face's inclination on
+    windward faces, blended to ``Cp_max`` beyond cone detachment; Prandtl-Meyer leeward.
 ``"newtonian-pm"``
     Modified Newtonian on windward faces, Prandtl-Meyer expansion on leeward faces.
 
@@ -29,8 +32,9 @@ Shadow (``shadow=``) and shadowed pressure (``base=``)
     cannot occlude itself, so no rays are cast for it (``occlusion == backface`` exactly).
 Shadowed area carries ``Cp = 0`` by default (``base="zero"``: freestream pressure, the
 Newtonian convention); ``"vacuum"`` (``-2/(gamma M^2)``) and ``"one-over-m2"`` (``-1/M^2``)
-are base-pressure options. In the Prandtl-Meyer models (tangent-wedge, newtonian-pm) back
-faces get the expansion and only the occluded part of windward faces takes ``base``.
+are base-pressure options. In the Prandtl-Meyer models (tangent-wedge, tangent-cone,
+newtonian-pm) back faces get the expansion and only the occluded part of windward faces takes
+``base``.
 
 Coefficients
 ------------

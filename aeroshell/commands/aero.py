@@ -16,7 +16,8 @@ Flags
 ``--beta``          sideslip angles, deg (same forms). Default 0.
 ``--mach``          Mach numbers, ``inf`` allowed (``5,10,inf``). Default ``inf``.
 ``--gamma``         ratio of specific heats (default 1.29, cold CO2; see :mod:`aero.flow`).
-``--model``         newtonian | modified-newtonian | tangent-wedge | newtonian-pm.
+``--model``         newtonian | modified-newtonian | tangent-wedge | tangent-cone |
+                    newtonian-pm (see :mod:`aero.panel`).
 ``--shadow``        occlusion | backface.  ``--base``  zero | vacuum | one-over-m2.
 ``--moment-ref``    moment reference point x,y,z (m); default the mesh's (the nose).
 ``--ref-area``      reference area (m^2); ``--ref-length`` reference length (m).

@@ -272,3 +272,12 @@ def test_newtonian_pm_is_modified_newtonian_windward_and_expands_leeward(sphere_
     ci = panel.coefficients(sphere_cone, a, mach=np.inf, model="newtonian-pm")
     mi = panel.coefficients(sphere_cone, a, mach=np.inf)
     assert ci["LD"] == pytest.approx(mi["LD"], rel=1e-4)
+
+
+@pytest.mark.parametrize("mach", [6.0, 15.0])
+def test_tangent_cone_on_a_sharp_cone_is_exact_conical_flow(cone, mach):
+    ref = panel.Reference(math.pi, 2.0)
+    c = panel.coefficients(cone, 0.0, mach=mach, model="tangent-cone", reference=ref)
+    surf = float(flow.tangent_cone_cp(np.radians([20.0]), mach, GAS.gamma)[0][0])
+    base = float(flow.prandtl_meyer_cp(np.radians([90.0]), mach, GAS.gamma)[0])
+    assert c["CA"] == pytest.approx(surf - base, rel=3e-3)

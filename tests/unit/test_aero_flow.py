@@ -146,3 +146,35 @@ def test_unknown_model_and_base():
     assert flow.base_cp(10.0, 1.3, "vacuum") == pytest.approx(-2 / 130)
     assert flow.base_cp(10.0, 1.3, "one-over-m2") == pytest.approx(-0.01)
     assert flow.base_cp(np.inf, 1.3, "vacuum") == 0.0
+
+
+def test_taylor_maccoll_textbook_cone():
+    # M = 2, gamma 1.4, 10 deg cone: shock at 31.2 deg (NACA 1135); detachment at 40.7 deg
+    beta, cone, cp = flow.taylor_maccoll(2.0, 1.4)
+    assert math.degrees(np.interp(math.radians(10.0), cone, beta)) == pytest.approx(31.2, abs=0.05)
+    assert math.degrees(cone[-1]) == pytest.approx(40.7, abs=0.1)
+    # hypersonic limit: detachment near 57.8 deg for gamma 1.4
+    assert math.degrees(flow.taylor_maccoll(np.inf, 1.4)[1][-1]) == pytest.approx(57.8, abs=0.3)
+
+
+@pytest.mark.parametrize("mach", [10.0, 20.0, np.inf])
+@pytest.mark.parametrize("deg", [5.0, 10.0, 20.0])
+def test_tangent_cone_agrees_with_rasmussen_similarity(mach, deg):
+    """Rasmussen's hypersonic small-disturbance cone pressure, an independent theory."""
+    g = 1.4
+    d = math.radians(deg)
+    k2 = (1e12 if math.isinf(mach) else mach * mach) * math.sin(d) ** 2
+    ras = math.sin(d) ** 2 * (1 + ((g + 1) * k2 + 2) / ((g - 1) * k2 + 2)
+                              * math.log((g + 1) / 2 + 1 / k2))
+    cp = flow.tangent_cone_cp(np.array([d]), mach, g)[0][0]
+    assert cp == pytest.approx(ras, rel=0.03)
+
+
+def test_tangent_cone_below_wedge_and_continuous_to_cp_max():
+    d = np.radians(np.linspace(0.5, 90, 400))
+    cone, det = flow.tangent_cone_cp(d, 10.0, 1.29)
+    wedge, _ = flow.oblique_shock_cp(d, 10.0, 1.29)
+    att = d < det
+    assert np.all(cone[att] < wedge[att])  # 3-D relief
+    assert cone[-1] == pytest.approx(flow.cp_max(10.0, 1.29), rel=1e-9)
+    assert np.all(np.diff(cone) > -1e-9)
