@@ -38,6 +38,11 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """Warnings as one line for a CLI user: ``aeroshell: warning: ...`` (no source line)."""
+    print(f"aeroshell: warning: {message}", file=sys.stderr if file is None else file)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``aeroshell`` console script."""
     warnings.filterwarnings("ignore", message=".*zmq.eventloop.*")
@@ -62,5 +67,11 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
+def console() -> int:
+    """The console script: :func:`main` with warnings shown as one line each."""
+    warnings.showwarning = _show_warning
+    return main()
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    sys.exit(console())
