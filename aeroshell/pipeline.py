@@ -128,12 +128,13 @@ def packaging(blunt_mesh, slender_mesh, alpha_slender_deg: float, mass: float = 
     return {"volumes": volumes, "table2": table2(volumes), "ballistic": beta}
 
 
-def page(views: list[tuple[str, object, float]], out: Path):
-    """The browser page of the vehicles ``(label, mesh, alpha_deg)`` at their trims
-    (one self-contained HTML file)."""
+def page(views: list[tuple[str, object, float, object]], out: Path):
+    """The browser page of the vehicles ``(label, mesh, alpha_deg, trim_line)`` at their trims
+    (one self-contained HTML file); ``trim_line`` may be ``None`` to compute it."""
     from viewer.scene import vehicle_view, write_html
 
-    drawn = [vehicle_view(mesh, alpha, label=label) for label, mesh, alpha in views]
+    drawn = [vehicle_view(mesh, alpha, label=label, trim="auto" if line is None else line)
+             for label, mesh, alpha, line in views]
     return write_html(drawn, out / "vehicles.html",
                       title="aeroshell demo: baseline vehicles at trim")
 

@@ -100,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
 
     step("browser page")
     if not args.no_page:
-        views = [(name, analysis[name], alphas[name]) for name in (BLUNT, SLENDER)]
+        views = [(name, analysis[name], alphas[name], res.trim[name]) for name in (BLUNT, SLENDER)]
         res.page = pipeline.page(views, out)
         for line in getattr(res.page, "messages", []):
             say(f"view: {line}")
