@@ -380,13 +380,22 @@ def newtonian_pm_table(mach: float, gamma: float, points: int = TABLE_POINTS) ->
 
 
 def model_table(model: str, mach: float, gamma: float) -> np.ndarray:
-    """The Cp(n.v) lookup table of a table model (:data:`TABLE_MODELS`)."""
+    """The Cp(n.v) lookup table of a table model (:data:`TABLE_MODELS`), cached per
+    ``(model, mach, gamma)`` and returned read-only (copy it to modify it)."""
     validate.choice("model", model, TABLE_MODELS)
+    return _model_table(model, float(mach), float(gamma))
+
+
+@functools.lru_cache(maxsize=256)
+def _model_table(model: str, mach: float, gamma: float) -> np.ndarray:
     if model == "tangent-wedge":
-        return tangent_wedge_table(mach, gamma)
-    if model == "tangent-cone":
-        return tangent_cone_table(mach, gamma)
-    return newtonian_pm_table(mach, gamma)
+        t = tangent_wedge_table(mach, gamma)
+    elif model == "tangent-cone":
+        t = tangent_cone_table(mach, gamma)
+    else:
+        t = newtonian_pm_table(mach, gamma)
+    t.setflags(write=False)
+    return t
 
 
 def base_cp(mach: float, gamma: float, base: str) -> float:

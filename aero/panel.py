@@ -330,7 +330,7 @@ def surface_cp(
     c = prep.normals @ v
     cpb = flow.base_cp(m, gas.gamma, base)
     if model in flow.TABLE_MODELS:
-        tab = flow.model_table(model, m, gas.gamma)[None, :]
+        tab = np.array(flow.model_table(model, m, gas.gamma))[None, :]
         cp = kernels.face_cp_table(prep.nt, v, tab, 0)
     else:
         k = 2.0 if model == "newtonian" else flow.cp_max(m, gas.gamma)
@@ -496,7 +496,7 @@ def loads(
     ptr, idx, frac = _occlusion_rows(mesh, v[None, :], shadow, samples)
     cpb = flow.base_cp(m, gas.gamma, base)
     if model in flow.TABLE_MODELS:
-        tab = flow.model_table(model, m, gas.gamma)[None, :]
+        tab = np.array(flow.model_table(model, m, gas.gamma))[None, :]
         s = kernels.table_sums(prep.nt, prep.g, v[None, :],
                                np.zeros(1, dtype=np.int64), np.zeros(1, dtype=np.int64), tab,
                                np.array([cpb]), ptr, idx, frac)[0]
