@@ -255,18 +255,25 @@ def prandtl_meyer_cp(delta: np.ndarray, mach: float, gamma: float) -> np.ndarray
     return np.where(vac, -2.0 / (g * mach * mach), cp)
 
 
+def _windward_leeward_table(windward, mach: float, gamma: float, points: int) -> np.ndarray:
+    """Cp on a uniform grid ``c = n.v = -1 ... 1``: ``windward(deflection)`` where ``c < 0``
+    (deflection ``asin(-c)``), Prandtl-Meyer expansion through ``asin(c)`` where ``c >= 0``."""
+    c = np.linspace(-1.0, 1.0, points)
+    wind = c < 0.0
+    cp = np.empty(points)
+    cp[wind] = windward(np.arcsin(-c[wind]))
+    cp[~wind] = prandtl_meyer_cp(np.arcsin(c[~wind]), mach, gamma)
+    return cp
+
+
 def tangent_wedge_table(mach: float, gamma: float, points: int = TABLE_POINTS) -> np.ndarray:
     """Cp as a function of ``c = n.v`` on a uniform grid ``c = -1 ... 1`` (``points`` values).
 
     ``c < 0``: windward, deflection ``asin(-c)``, tangent wedge (:func:`oblique_shock_cp`);
     ``c > 0``: leeward, expansion ``asin(c)`` (:func:`prandtl_meyer_cp`).
     """
-    c = np.linspace(-1.0, 1.0, points)
-    wind = c < 0.0
-    cp = np.empty(points)
-    cp[wind] = oblique_shock_cp(np.arcsin(-c[wind]), mach, gamma)[0]
-    cp[~wind] = prandtl_meyer_cp(np.arcsin(c[~wind]), mach, gamma)
-    return cp
+    return _windward_leeward_table(
+        lambda d: oblique_shock_cp(d, mach, gamma)[0], mach, gamma, points)
 
 
 @functools.lru_cache(maxsize=64)
@@ -360,23 +367,15 @@ def tangent_cone_cp(delta: np.ndarray, mach: float, gamma: float) -> tuple[np.nd
 def tangent_cone_table(mach: float, gamma: float, points: int = TABLE_POINTS) -> np.ndarray:
     """Cp against ``c = n.v`` (as :func:`tangent_wedge_table`): tangent cone windward,
     Prandtl-Meyer leeward."""
-    c = np.linspace(-1.0, 1.0, points)
-    wind = c < 0.0
-    cp = np.empty(points)
-    cp[wind] = tangent_cone_cp(np.arcsin(-c[wind]), mach, gamma)[0]
-    cp[~wind] = prandtl_meyer_cp(np.arcsin(c[~wind]), mach, gamma)
-    return cp
+    return _windward_leeward_table(
+        lambda d: tangent_cone_cp(d, mach, gamma)[0], mach, gamma, points)
 
 
 def newtonian_pm_table(mach: float, gamma: float, points: int = TABLE_POINTS) -> np.ndarray:
     """Cp against ``c = n.v`` (as :func:`tangent_wedge_table`): modified Newtonian
-    ``Cp_max c^2`` on windward faces, Prandtl-Meyer expansion on leeward faces."""
-    c = np.linspace(-1.0, 1.0, points)
-    wind = c < 0.0
-    cp = np.empty(points)
-    cp[wind] = cp_max(mach, gamma) * c[wind] ** 2
-    cp[~wind] = prandtl_meyer_cp(np.arcsin(c[~wind]), mach, gamma)
-    return cp
+    ``Cp_max sin^2(deflection)`` on windward faces, Prandtl-Meyer expansion on leeward faces."""
+    k = cp_max(mach, gamma)
+    return _windward_leeward_table(lambda d: k * np.sin(d) ** 2, mach, gamma, points)
 
 
 def model_table(model: str, mach: float, gamma: float) -> np.ndarray:

@@ -41,8 +41,22 @@ def _fields(obj) -> dict:
     return {"type": type(obj).__name__, **dataclasses.asdict(obj)}
 
 
+class _RoundReference:
+    """Reference values of a body of revolution whose field ``diameter`` is its largest."""
+
+    @property
+    def reference_area(self) -> float:
+        """π D²/4, m² (D the base or deployed diameter)."""
+        return math.pi * self.diameter**2 / 4
+
+    @property
+    def reference_length(self) -> float:
+        """D, m."""
+        return float(self.diameter)
+
+
 @dataclass(frozen=True)
-class SphereCone:
+class SphereCone(_RoundReference):
     """A sphere-cone forebody with a toroidal shoulder and a conical backshell.
 
     Parameters
@@ -98,17 +112,6 @@ class SphereCone:
         top = self.backshell_top_ratio * rb
         if top >= rb - rs * (1 - math.cos(math.radians(self.backshell_half_angle_deg))):
             raise ValueError("backshell_top_ratio leaves no backshell cone; use a smaller value")
-
-    # ------------------------------------------------------------------ reference values
-    @property
-    def reference_area(self) -> float:
-        """Base area π D²/4, m²."""
-        return math.pi * self.diameter**2 / 4
-
-    @property
-    def reference_length(self) -> float:
-        """Base diameter D, m."""
-        return float(self.diameter)
 
     def _radians(self):
         return (
@@ -272,7 +275,7 @@ class Ellipsled:
 
 
 @dataclass(frozen=True)
-class TensionCone:
+class TensionCone(_RoundReference):
     """A tension-cone inflatable aerodynamic decelerator (IAD).
 
     The shell leaves the rigid body at ``attach_radius`` with half-angle
@@ -348,15 +351,6 @@ class TensionCone:
         """Radius where the shell meets the torus, m."""
         a = self.torus_minor_ratio * self.diameter
         return self.diameter / 2 - a * (1 - math.cos(math.radians(self.rim_angle_deg)))
-
-    @property
-    def reference_area(self) -> float:
-        """Deployed area π D²/4, m²."""
-        return math.pi * self.diameter**2 / 4
-
-    @property
-    def reference_length(self) -> float:
-        return float(self.diameter)
 
     def meridian(self, n: int = 200) -> tc.Meridian:
         return tc.solve_meridian(

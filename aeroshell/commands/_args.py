@@ -62,6 +62,16 @@ def _default(o: object):
     raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
+def alpha_deg_or_trim(text: str | None, vehicle, missing: str = "give --alpha (deg)") -> float:
+    """The angle of attack (deg) from ``--alpha`` or, without it, a built-in vehicle's design
+    trim angle; ``ValueError(missing)`` when there is neither. Valid range [-180, 180] deg."""
+    if text is None:
+        if vehicle is None or vehicle.alpha_trim_deg is None:
+            raise ValueError(missing)
+        return float(vehicle.alpha_trim_deg)
+    return validate.in_range("--alpha", floats(text, "--alpha")[0], -180.0, 180.0, "deg")
+
+
 def resolve_mesh(text: str, max_edge: float | None = None):
     """A mesh from a file path or a built-in vehicle name.
 

@@ -40,13 +40,7 @@ def run(args) -> int:
     from geometry import validate
 
     body, vehicle = _args.resolve_mesh(args.mesh, args.max_edge)
-    if args.alpha is None:
-        if vehicle is None or vehicle.alpha_trim_deg is None:
-            raise ValueError("give --alpha (deg)")
-        alpha_deg = float(vehicle.alpha_trim_deg)
-    else:
-        alpha_deg = validate.in_range("--alpha", _args.floats(args.alpha, "--alpha")[0],
-                                      -180.0, 180.0, "deg")
+    alpha_deg = _args.alpha_deg_or_trim(args.alpha, vehicle)
     validate.in_range("--beta", args.beta, -90.0, 90.0, "deg")
     validate.in_range("--min-inclination", args.min_inclination, 0.0, 90.0, "deg",
                       high_open=True)

@@ -96,13 +96,8 @@ def run(args) -> int:
                       f"  L/D {c['LD']:.4f}  CD {c['CD']:.4f}")
         return 0
 
-    if args.alpha is None:
-        if vehicle is None or vehicle.alpha_trim_deg is None:
-            raise ValueError("give --alpha (trim line) or --cg (trim angles)")
-        alpha_deg = float(vehicle.alpha_trim_deg)
-    else:
-        alpha_deg = validate.in_range("--alpha", _args.floats(args.alpha, "--alpha")[0],
-                                      -180.0, 180.0, "deg")
+    alpha_deg = _args.alpha_deg_or_trim(args.alpha, vehicle,
+                                        "give --alpha (trim line) or --cg (trim angles)")
     line = trim.trim_line(body, math.radians(alpha_deg), beta, args.mach, n=args.points,
                           table=tab, **({} if tab is not None else kw))
     if args.csv:
