@@ -97,12 +97,24 @@ def test_console_script_exits_2_without_traceback(tmp_path):
     proc = subprocess.run(
         [sys.executable, "-m", "aeroshell.cli", "mesh", "sphere-cone", "--diameter", "-3",
          "-o", str(tmp_path / "x.stl")],
-        capture_output=True, text=True, timeout=120,
+        capture_output=True, text=True, timeout=120, cwd=tmp_path,
     )
     assert proc.returncode == 2
     assert proc.stderr.strip().startswith("aeroshell: error:")
     assert "Traceback" not in proc.stderr
     assert not (tmp_path / "x.stl").exists()
+
+
+def test_installed_package_runs_the_demo_outside_the_source_tree(tmp_path):
+    """From a folder outside the checkout, Python imports the *installed* package (CI installs
+    it non-editable): every sub-package and data file must have been packaged."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "aeroshell.cli", "demo", "--out", "out", "--quiet"],
+        capture_output=True, text=True, timeout=300, cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert (tmp_path / "out" / "vehicles.html").exists()
+    assert "L/D sphere-cone" in proc.stdout
 
 
 def test_demo_runs_the_pipeline(tmp_path, capsys):
