@@ -1,0 +1,62 @@
+"""The import rule: floors import only downwards (README, ARCHITECTURE), and the numba
+kernels import nothing of the project. Checked statically on the source files."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+#: What each package may import from the project (besides itself).
+ALLOWED = {
+    "geometry": set(),
+    "aero": {"geometry"},
+    "trajectory": {"geometry", "aero"},
+    "sizing": {"geometry", "aero", "trajectory"},
+    "viewer": {"geometry", "aero", "trajectory", "sizing"},
+    "aeroshell": {"geometry", "aero", "trajectory", "sizing", "viewer"},
+}
+#: Modules that must not import any project package at all.
+LEAVES = ["aero/kernels.py", "geometry/validate.py", "geometry/files.py"]
+
+
+def project_imports(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names = [node.module]
+        else:
+            continue
+        found |= {n.split(".")[0] for n in names if n.split(".")[0] in ALLOWED}
+    return found
+
+
+@pytest.mark.parametrize("package", sorted(ALLOWED))
+def test_packages_import_only_downwards(package):
+    bad = {}
+    for f in sorted((ROOT / package).rglob("*.py")):
+        wrong = project_imports(f) - ALLOWED[package] - {package}
+        if wrong:
+            bad[str(f.relative_to(ROOT))] = sorted(wrong)
+    assert bad == {}, f"imports from a floor above: {bad}"
+
+
+@pytest.mark.parametrize("module", LEAVES)
+def test_kernels_and_leaves_know_nothing_of_the_project(module):
+    path = ROOT / module
+    own = path.parent.name
+    assert project_imports(path) - {own} == set()
+    if module == "aero/kernels.py":
+        assert project_imports(path) == set()
+
+
+def test_the_rule_detects_an_upward_import(tmp_path):
+    f = tmp_path / "x.py"
+    f.write_text("from viewer.scene import write_html\nimport aero.panel\n")
+    assert project_imports(f) == {"viewer", "aero"}
