@@ -26,6 +26,7 @@ import numpy as np
 from geometry import validate
 from viewer import _meshcat as mc
 from viewer import colours
+from viewer import primitives as prim
 from viewer.decimate import DisplayMesh, display_mesh
 
 __all__ = [
@@ -368,7 +369,7 @@ def from_trim(line) -> TrimLine:
 #: Direction from the scene towards the camera (display frame: flow along +x, lift +z):
 #: from the vehicles' left, ahead of them and a little below, so that the windward
 #: (pressure) side of each vehicle is in view.
-VIEW_DIRECTION = np.array([-0.38, -1.0, -0.1]) / np.linalg.norm([-0.38, -1.0, -0.1])
+VIEW_DIRECTION = prim.VIEW_DIRECTION
 
 
 def wind_rotation(alpha_deg: float, beta_deg: float = 0.0) -> np.ndarray:
@@ -480,7 +481,7 @@ def scene_commands(views: Sequence[VehicleView], *, max_faces: int = DEFAULT_MAX
         small = float(np.clip(own, 0.6 * text, text))
         draw, msg = _vehicle_commands(group, p, max_faces, cp_range, cm_range, small, text)
         cmds += draw
-        cmds.append(mc.set_transform(group, _translation([p.offset, 0.0, 0.0])))
+        cmds.append(mc.set_transform(group, prim.translation([p.offset, 0.0, 0.0])))
         messages.append(msg)
     top = total_hi[2] + 4.5 * text  # titles sit above the bodies
 
@@ -496,7 +497,7 @@ def scene_commands(views: Sequence[VehicleView], *, max_faces: int = DEFAULT_MAX
     pts = np.vstack(pts + legend_pts)
     centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
     centre[1] = 0.0
-    cmds.append(mc.set_transform(root, _translation(-centre)))
+    cmds.append(mc.set_transform(root, prim.translation(-centre)))
     cmds += _camera(pts - centre)
     if playback:
         cmds.append(_playback(root, views, placed, playback))
@@ -580,26 +581,26 @@ def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_
     for k, name in enumerate("xyz"):
         end = np.zeros(3)
         end[k] = axis_len
-        cmds.append(_arrow(f"{body}/axes/{name}", np.zeros(3), end, 0.6 * r,
+        cmds.append(prim.arrow(f"{body}/axes/{name}", np.zeros(3), end, 0.6 * r,
                            _AXIS_RGB[name], on_top=True))
-        cmds += _label(f"{group}/labels/axis_{name}", name, R @ (end * 1.12), text,
+        cmds += prim.label(f"{group}/labels/axis_{name}", name, R @ (end * 1.12), text,
                        _AXIS_RGB[name])
 
     # Moment reference point.
     mp = np.asarray(view.moment_point, dtype=float)
-    cmds.append(_ball(f"{body}/moment_point", mp, 2.0 * r, _MRP_RGB))
-    cmds += _label(f"{group}/labels/moment_point", "MRP", R @ mp + [-1.2 * text, 0, -1.2 * text],
-                   0.8 * text, _MRP_RGB)
+    cmds.append(prim.ball(f"{body}/moment_point", mp, 2.0 * r, _MRP_RGB))
+    cmds += prim.label(f"{group}/labels/moment_point", "MRP",
+                       R @ mp + [-1.2 * text, 0, -1.2 * text], 0.8 * text, _MRP_RGB)
 
     # Freestream ahead of the nose (display frame: along +x).
     dlo = placed.lo
     head = np.array([dlo[0] + 0.65 * L, 0.0, 0.0])
     tail = np.array([dlo[0] + 0.05 * L, 0.0, 0.0])
-    cmds.append(_arrow(f"{group}/freestream", tail, head, 1.5 * r, _FLOW_RGB))
+    cmds.append(prim.arrow(f"{group}/freestream", tail, head, 1.5 * r, _FLOW_RGB))
     flow_text = f"V\u221e  \u03b1 = {view.alpha_deg:g}\u00b0"
     if view.beta_deg:
         flow_text += f"  \u03b2 = {view.beta_deg:g}\u00b0"
-    cmds += _label(f"{group}/labels/freestream", flow_text,
+    cmds += prim.label(f"{group}/labels/freestream", flow_text,
                    0.5 * (tail + head) + [0, 0, 1.3 * text], text, _FLOW_RGB)
 
     # Forces at the CG (or on the line of action): drag along v, lift normal to it, resultant.
@@ -613,17 +614,17 @@ def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_
         drag = np.array([f[0], 0.0, 0.0])
         lift = np.array([0.0, f[1], f[2]])
         forces = f"{group}/forces"
-        cmds.append(_arrow(f"{forces}/resultant", anchor, anchor + k * f, 1.3 * r,
+        cmds.append(prim.arrow(f"{forces}/resultant", anchor, anchor + k * f, 1.3 * r,
                            _RESULTANT_RGB, on_top=True))
-        cmds.append(_arrow(f"{forces}/drag", anchor, anchor + k * drag, 1.1 * r, _DRAG_RGB,
+        cmds.append(prim.arrow(f"{forces}/drag", anchor, anchor + k * drag, 1.1 * r, _DRAG_RGB,
                            on_top=True))
-        cmds.append(_arrow(f"{forces}/lift", anchor, anchor + k * lift, 1.1 * r, _LIFT_RGB,
+        cmds.append(prim.arrow(f"{forces}/lift", anchor, anchor + k * lift, 1.1 * r, _LIFT_RGB,
                            on_top=True))
-        cmds += _label(f"{group}/labels/resultant", "R", anchor + k * f + 0.8 * text * _unit(f),
-                       text, _RESULTANT_RGB)
-        cmds += _label(f"{group}/labels/drag", "D", anchor + k * drag + [0.9 * text, 0, 0],
+        cmds += prim.label(f"{group}/labels/resultant", "R",
+                           anchor + k * f + 0.8 * text * prim.unit(f), text, _RESULTANT_RGB)
+        cmds += prim.label(f"{group}/labels/drag", "D", anchor + k * drag + [0.9 * text, 0, 0],
                        text, _DRAG_RGB)
-        cmds += _label(f"{group}/labels/lift", "L", anchor + k * lift + [0, 0, 0.9 * text],
+        cmds += prim.label(f"{group}/labels/lift", "L", anchor + k * lift + [0, 0, 0.9 * text],
                        text, _LIFT_RGB)
 
     # CG trim line (body x-z plane), coloured by Cm_alpha; the unstable part red, striped.
@@ -632,25 +633,25 @@ def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_
         stable = view.trim.is_stable()
         rgb_t = colours.cm_alpha_colours(view.trim.cm_alpha, cm_range, stable)
         cmds.append(mc.set_object(f"{body}/trim_line/cm_alpha",
-                                  _tube_object(pts, rgb_t, 2.4 * r)))
+                                  prim.tube_object(pts, rgb_t, 2.4 * r)))
         if np.any(~stable):
             stripes = (np.arange(len(pts)) // 3) % 2 == 0
             rgb_u = np.where(stripes[:, None], colours.UNSTABLE_RGB, colours.UNSTABLE_STRIPE_RGB)
             rgb_u = np.where(stable[:, None], np.nan, rgb_u)
             cmds.append(mc.set_object(f"{body}/trim_line/unstable",
-                                      _tube_object(pts, rgb_u, 3.6 * r)))
+                                      prim.tube_object(pts, rgb_u, 3.6 * r)))
             unstable_pts = pts[~stable]
             mid = unstable_pts[len(unstable_pts) // 2]
-            cmds += _label(f"{group}/labels/unstable", "unstable", R @ mid + [2.6 * text, 0, 0],
+            cmds += prim.label(f"{group}/labels/unstable", "unstable", R @ mid + [2.6 * text, 0, 0],
                            text, colours.UNSTABLE_RGB)
         ends = pts[[0, -1]] @ R.T
         end = ends[int(np.argmin(ends[:, 2]))]
-        cmds += _label(f"{group}/labels/trim_line",
+        cmds += prim.label(f"{group}/labels/trim_line",
                        f"trim line, \u03b1T = {view.trim.alpha_deg:g}\u00b0",
                        end + [4.0 * text, 0, -0.9 * text], 0.8 * text, (0.25, 0.25, 0.25))
     if cg is not None:
-        cmds.append(_ball(f"{body}/cg", cg, 0.3 * text, _CG_RGB))
-        cmds += _label(f"{group}/labels/cg", "CG", R @ cg + [-1.5 * text, 0, 1.0 * text], text,
+        cmds.append(prim.ball(f"{body}/cg", cg, 0.3 * text, _CG_RGB))
+        cmds += prim.label(f"{group}/labels/cg", "CG", R @ cg + [-1.5 * text, 0, 1.0 * text], text,
                        _CG_RGB)
 
     # Title above the vehicle.
@@ -658,7 +659,7 @@ def _vehicle_commands(group: str, placed: _Placed, max_faces: int, cp_range, cm_
     title = _title(view)
     dhi = placed.hi
     centre_x = 0.5 * (dlo[0] + dhi[0])
-    cmds += _label(f"{group}/labels/title", title, [centre_x, 0.0, dhi[2] + 2.6 * title_text],
+    cmds += prim.label(f"{group}/labels/title", title, [centre_x, 0.0, dhi[2] + 2.6 * title_text],
                    1.1 * title_text, (0.1, 0.1, 0.1))
 
     shown = f"{len(dm.faces)} of {dm.full_faces} faces drawn"
@@ -739,13 +740,13 @@ def _legends(group: str, views, cp_range, cm_range, start: np.ndarray, height: f
             extra=extra))
         names.append("cm_alpha")
     h = min(0.95 * height, 18.0 * text)
-    pose = _facing(np.zeros(3))
+    pose = prim.facing(np.zeros(3))
     right, up = pose[:3, 0], pose[:3, 2]
     along = 0.0
     for name, pic in zip(names, pics, strict=True):
         w = h * pic.aspect
         centre = start + right * (along + w / 2)
-        cmds += _picture(f"{group}/{name}", pic, centre, w, h)
+        cmds += prim.picture(f"{group}/{name}", pic, centre, w, h)
         corners += [centre + sx * right * w / 2 + sz * up * h / 2 for sx in (-1, 1)
                     for sz in (-1, 1)]
         along += w + 0.5 * text
@@ -881,17 +882,6 @@ def _slug(text: str) -> str:
     return s or "vehicle"
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    n = float(np.linalg.norm(v))
-    return np.asarray(v, dtype=float) / n if n > 0 else np.zeros(3)
-
-
-def _translation(t) -> np.ndarray:
-    m = np.eye(4)
-    m[:3, 3] = np.asarray(t, dtype=float)
-    return m
-
-
 def _centroid(mesh) -> np.ndarray:
     try:
         if mesh.is_watertight and mesh.volume > 0:
@@ -915,112 +905,3 @@ def _nearest_on_polyline(pts: np.ndarray, p: np.ndarray) -> np.ndarray:
         if d < best_d:
             best, best_d = q, d
     return np.asarray(best, dtype=float)
-
-
-def _tube_mesh(points: np.ndarray, radius: float, sides: int = 10):
-    """Vertices, faces and the segment index of each face of a tube along a polyline."""
-    pts = np.asarray(points, dtype=float)
-    verts, faces, seg = [], [], []
-    ang = np.linspace(0, 2 * np.pi, sides, endpoint=False)
-    n0 = 0
-    for i in range(len(pts) - 1):
-        a, b = pts[i], pts[i + 1]
-        axis = b - a
-        length = float(np.linalg.norm(axis))
-        if length == 0:
-            continue
-        axis /= length
-        ref = np.array([0.0, 1.0, 0.0]) if abs(axis[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
-        u = np.cross(axis, ref)
-        u /= np.linalg.norm(u)
-        w = np.cross(axis, u)
-        ring = radius * (np.cos(ang)[:, None] * u + np.sin(ang)[:, None] * w)
-        verts += [a + ring, b + ring]
-        j = np.arange(sides)
-        jn = (j + 1) % sides
-        quad = np.stack([np.column_stack([j, jn, sides + j]),
-                         np.column_stack([jn, sides + jn, sides + j])], axis=1).reshape(-1, 3)
-        faces.append(quad + n0)
-        seg += [i] * len(quad)
-        n0 += 2 * sides
-    return np.vstack(verts), np.vstack(faces), np.asarray(seg)
-
-
-def _tube_object(points: np.ndarray, point_rgb: np.ndarray, radius: float):
-    """A tube drawn on top; segment i takes the colour of point i (NaN rows are skipped)."""
-    pts = np.asarray(points, dtype=float)
-    rgb = np.asarray(point_rgb, dtype=float)
-    keep = ~np.isnan(rgb[:-1]).any(axis=1) & ~np.isnan(rgb[1:]).any(axis=1)
-    step = np.linalg.norm(np.diff(pts, axis=0), axis=1)
-    if len(step) > 2:  # a line in several pieces (it leaves and re-enters the body)
-        keep &= step <= 3.0 * max(float(np.median(step)), 1e-12)
-    v, f, seg = _tube_mesh(pts, radius)
-    mask = keep[seg]
-    geom = mc.face_coloured_geometry(v, f[mask], rgb[seg[mask]])
-    return mc.mesh_object(geom, vertex_colors=True, on_top=True)
-
-
-def _arrow(path: str, start, end, radius: float, rgb, *, on_top: bool = False,
-           lit: bool = False) -> dict:
-    import trimesh
-
-    start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
-    axis = end - start
-    length = float(np.linalg.norm(axis))
-    head = min(0.3 * length, 6.0 * radius)
-    shaft_end = start + axis * (1 - head / length)
-    shaft = trimesh.creation.cylinder(radius=radius, segment=np.array([start, shaft_end]),
-                                      sections=12)
-    cone = trimesh.creation.cone(radius=2.6 * radius, height=head, sections=16)
-    cone.apply_transform(_align_z(axis / length, shaft_end))
-    m = trimesh.util.concatenate([shaft, cone])
-    rgb_f = np.tile(np.asarray(rgb, dtype=float), (len(m.faces), 1))
-    geom = mc.face_coloured_geometry(m.vertices, m.faces, rgb_f)
-    obj = mc.mesh_object(geom, vertex_colors=True, lit=lit and not on_top, on_top=on_top)
-    return mc.set_object(path, obj)
-
-
-def _align_z(direction: np.ndarray, origin: np.ndarray) -> np.ndarray:
-    """4 x 4 matrix taking +z to ``direction`` and the origin to ``origin``."""
-    z = np.asarray(direction, dtype=float)
-    ref = np.array([1.0, 0.0, 0.0]) if abs(z[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    x = np.cross(ref, z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    m = np.eye(4)
-    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, z, origin
-    return m
-
-
-def _ball(path: str, centre, radius: float, rgb) -> dict:
-    import trimesh
-
-    s = trimesh.creation.icosphere(subdivisions=2, radius=radius)
-    s.apply_translation(np.asarray(centre, dtype=float))
-    geom = mc.face_coloured_geometry(s.vertices, s.faces,
-                                     np.tile(np.asarray(rgb, dtype=float), (len(s.faces), 1)))
-    return mc.set_object(path, mc.mesh_object(geom, vertex_colors=True, on_top=True))
-
-
-def _facing(centre) -> np.ndarray:
-    """4 x 4 pose of a label at ``centre`` whose face (local -y) looks at the camera."""
-    y = -VIEW_DIRECTION
-    z = np.array([0.0, 0.0, 1.0]) - y[2] * y
-    z /= np.linalg.norm(z)
-    x = np.cross(y, z)
-    m = np.eye(4)
-    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, z, np.asarray(centre, dtype=float)
-    return m
-
-
-def _label(path: str, text: str, centre, height: float, rgb) -> list:
-    """A text label facing the camera, centred at ``centre``; ``height`` per line (m)."""
-    pic = colours.text_picture(text, rgb, background=(1.0, 1.0, 1.0))
-    h = height * (text.count("\n") + 1)
-    return _picture(path, pic, np.asarray(centre, dtype=float), h * pic.aspect, h)
-
-
-def _picture(path: str, pic: colours.Picture, centre, width: float, height: float) -> list:
-    quad = mc.TexturedQuad(width, height)
-    obj = mc.mesh_object(quad, texture=mc.image_texture(pic.png), on_top=True)
-    return [mc.set_object(path, obj), mc.set_transform(path, _facing(centre))]
