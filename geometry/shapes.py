@@ -446,19 +446,24 @@ class TensionCone(_RoundReference):
 
 @dataclass(frozen=True)
 class IADVehicle:
-    """A sphere-cone with a tension-cone IAD attached where its cone meets the shoulder.
+    """A rigid body with a tension-cone IAD attached (the paper's Figure 5).
+
+    On a sphere-cone the shell leaves where the forebody cone meets the shoulder and the
+    rigid backshell follows behind it (Fig. 5a); on an ellipsled it leaves where the nose
+    meets the body and the body continues behind it (Fig. 5b, flown at small α while the
+    IAD is out).
 
     Parameters
     ----------
     body
-        The rigid sphere-cone.
+        The rigid body: a :class:`SphereCone` or a round-section :class:`Ellipsled`.
     iad_diameter
-        Deployed IAD diameter, m (the paper: 20, 30 and 50 m).
+        Deployed IAD diameter, m (the paper: 20, 30 and 50 m), larger than the body's.
     attach_angle_deg, rim_angle_deg, torus_minor_ratio, shell_thickness
         As in :class:`TensionCone`.
     """
 
-    body: SphereCone = field(default_factory=lambda: pathfinder_like(10.0))
+    body: SphereCone | Ellipsled = field(default_factory=lambda: pathfinder_like(10.0))
     iad_diameter: float = 30.0
     attach_angle_deg: float = 60.0
     rim_angle_deg: float = 75.0
@@ -466,21 +471,40 @@ class IADVehicle:
     shell_thickness: float = 0.02
 
     def __post_init__(self) -> None:
-        if not isinstance(self.body, SphereCone):
-            raise ValueError(f"body must be a SphereCone, got {type(self.body).__name__}")
+        if not isinstance(self.body, SphereCone | Ellipsled):
+            raise ValueError(
+                f"body must be a SphereCone or an Ellipsled, got {type(self.body).__name__}"
+            )
+        if isinstance(self.body, Ellipsled) and self.body.h != self.body.width:
+            raise ValueError(
+                "an IAD needs a round ellipsled section: height must equal width "
+                f"({self.body.width:g} m), got {self.body.h:g}"
+            )
         d = validate.positive("iad_diameter", self.iad_diameter, "m")
-        if d <= self.body.diameter:
+        if d <= self.body_diameter:
             raise ValueError(
                 f"iad_diameter must be larger than the rigid body's diameter "
-                f"{self.body.diameter:g} m, got {d:g}"
+                f"{self.body_diameter:g} m, got {d:g}"
             )
         _ = self.iad  # validates the IAD parameters
 
     @property
+    def body_diameter(self) -> float:
+        """Largest diameter of the rigid body, m."""
+        return float(self.body.diameter if isinstance(self.body, SphereCone) else self.body.width)
+
+    def attachment(self) -> tuple[float, float]:
+        """(r, x) of the shell's attachment on the rigid body, m."""
+        if isinstance(self.body, SphereCone):
+            st = self.body.stations()
+            return st.r_c, st.x_c
+        return self.body.width / 2, self.body.nose_length
+
+    @property
     def iad(self) -> TensionCone:
-        st = self.body.stations()
+        r_a, x_a = self.attachment()
         return TensionCone(
-            diameter=self.iad_diameter, attach_radius=st.r_c, attach_x=st.x_c,
+            diameter=self.iad_diameter, attach_radius=r_a, attach_x=x_a,
             attach_angle_deg=self.attach_angle_deg, rim_angle_deg=self.rim_angle_deg,
             torus_minor_ratio=self.torus_minor_ratio, shell_thickness=self.shell_thickness,
         )
@@ -497,33 +521,38 @@ class IADVehicle:
     def properties(self) -> dict[str, float]:
         return self.iad.properties()
 
-    def build(self, max_edge: float | None = None) -> trimesh.Trimesh:
-        """Rigid forebody + IAD + rigid backshell, one closed tagged mesh."""
-        h = _edge(max_edge, self.iad_diameter)
-        h_body = min(h, self.body.diameter / 20.0)
-        body_segs = self.body.profile(h_body)
-        fore = [s for s in body_segs if s.region in ("nose", "forebody")]
-        iad_segs, _, a_back = self.iad._segments(h)
-        # rigid backshell from the back attachment: axial to the backshell cone, then the cone
-        rb, th, rn, rs, tb, top = self.body._radians()
+    def _rigid_parts(self, h: float, a_back: np.ndarray) -> tuple[list[Segment], list[Segment]]:
+        """The rigid body ahead of the shell and behind its back attachment ``a_back``."""
+        if isinstance(self.body, Ellipsled):
+            e = self.body
+            R = e.width / 2
+            nose, *_ = profiles.ellipsled_profile(e.length, R, e.nose_length, h)
+            # a short step out from the back attachment to the body, then the body and base
+            x_b = a_back[1] + 2.0 * self.shell_thickness
+            body = np.vstack([a_back, profiles._line(
+                (R, x_b), (R, e.length), profiles._count(e.length - x_b, h))])
+            base = profiles._line((R, e.length), (0.0, e.length), profiles._count(R, h))
+            return [nose], [Segment("body", body), Segment("base", base)]
+        fore = [s for s in self.body.profile(h) if s.region in ("nose", "forebody")]
+        rb, _, _, rs, tb, top = self.body._radians()
         st = self.body.stations()
         x_bmax = st.x_s if rs > 0 else st.x_c
         r0 = a_back[0]
-        # point of the backshell cone line (through (rb, x_bmax)) at radius r0
+        # axial from the back attachment to the backshell cone (through (rb, x_bmax)), then it
         x0 = x_bmax + (rb - r0) / math.tan(tb)
         x_top = x_bmax + (rb - top) / math.tan(tb)
-        back = [
-            Segment("backshell", np.vstack([
-                a_back,
-                profiles._line((r0, x0), (top, x_top), profiles._count(
-                    (r0 - top) / math.sin(tb), h_body)),
-            ])),
-            Segment("backshell_cap", profiles._line((top, x_top), (0.0, x_top),
-                                                    profiles._count(top, h_body))),
-        ]
-        segs = fore + iad_segs + back
+        cone = profiles._line((r0, x0), (top, x_top), profiles._count((r0 - top) / math.sin(tb), h))
+        cap = profiles._line((top, x_top), (0.0, x_top), profiles._count(top, h))
+        return fore, [Segment("backshell", np.vstack([a_back, cone])),
+                      Segment("backshell_cap", cap)]
+
+    def build(self, max_edge: float | None = None) -> trimesh.Trimesh:
+        """Rigid forebody + IAD + rigid afterbody, one closed tagged mesh."""
+        h = _edge(max_edge, self.iad_diameter)
+        iad_segs, _, a_back = self.iad._segments(h)
+        fore, back = self._rigid_parts(min(h, self.body_diameter / 20.0), a_back)
         return from_profile(
-            segs, sections_for(self.iad_diameter / 2, h, minimum=128),
+            fore + iad_segs + back, sections_for(self.iad_diameter / 2, h, minimum=128),
             reference={"area": self.reference_area, "length": self.reference_length},
             shape={"type": "IADVehicle", "body": _fields(self.body),
                    **{k: v for k, v in dataclasses.asdict(self).items() if k != "body"}},

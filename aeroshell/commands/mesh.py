@@ -51,10 +51,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     common(q)
 
     q = kinds.add_parser("tension-cone",
-                         help="sphere-cone with a tension-cone IAD, or the IAD alone")
+                         help="sphere-cone or ellipsled with a tension-cone IAD, or the IAD alone")
     q.add_argument("--diameter", type=float, default=30.0, help="deployed IAD diameter, m [30]")
+    q.add_argument("--body", choices=["sphere-cone", "ellipsled"], default="sphere-cone",
+                   help="rigid body: Pathfinder-like sphere-cone or round ellipsled [sphere-cone]")
     q.add_argument("--body-diameter", type=float, default=10.0,
-                   help="rigid Pathfinder-like body diameter, m [10]")
+                   help="rigid body diameter, m [10]")
+    q.add_argument("--body-length", type=float, default=30.0,
+                   help="ellipsled length, m [30]")
+    q.add_argument("--nose-fineness", type=float, default=1.0,
+                   help="ellipsled nose length / half-width [1]")
     q.add_argument("--attach-angle", type=float, default=60.0,
                    help="shell half-angle at the attachment, deg [60]")
     q.add_argument("--rim-angle", type=float, default=75.0,
@@ -94,8 +100,13 @@ def shape_from_args(args: argparse.Namespace):
             nose_fineness=args.nose_fineness,
         )
     if args.kind == "tension-cone":
+        if args.body == "ellipsled":
+            body = shapes.Ellipsled(length=args.body_length, width=args.body_diameter,
+                                    nose_fineness=args.nose_fineness)
+        else:
+            body = shapes.pathfinder_like(args.body_diameter)
         vehicle = shapes.IADVehicle(
-            body=shapes.pathfinder_like(args.body_diameter), iad_diameter=args.diameter,
+            body=body, iad_diameter=args.diameter,
             attach_angle_deg=args.attach_angle, rim_angle_deg=args.rim_angle,
             torus_minor_ratio=args.torus_ratio,
         )

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 
@@ -45,6 +46,15 @@ def test_tension_cone_reports_sizing_properties(capsys):
     for key in ("shell_area", "torus_major_radius", "torus_minor_radius", "torus_volume",
                 "stress_per_pressure_attach"):
         assert props[key] > 0
+
+
+def test_tension_cone_on_the_ellipsled(capsys):
+    code, out, _ = run(capsys, "mesh", "tension-cone", "--body", "ellipsled", "--diameter", "20",
+                       "--json")
+    assert code == 0
+    info = json.loads(out)
+    assert info["watertight"] and {"iad_shell", "body", "nose"} <= set(info["areas"])
+    assert info["projected_area"] == pytest.approx(math.pi * 100.0, rel=1e-3)
 
 
 def test_import_and_scale(tmp_path, capsys):

@@ -103,3 +103,26 @@ def test_bad_iad_parameters(kwargs, word):
 def test_iad_no_larger_than_its_body_is_refused():
     with pytest.raises(ValueError, match="diameter"):
         shapes.TensionCone(diameter=10.0, attach_radius=5.0)
+
+
+@pytest.mark.parametrize("d", [20.0, 30.0, 50.0])
+def test_iad_on_the_ellipsled(d):
+    """Figure 5b: the tension cone leaves the ellipsled where its nose meets the body."""
+    sled = shapes.Ellipsled()
+    v = shapes.IADVehicle(body=sled, iad_diameter=d)
+    assert v.attachment() == (5.0, sled.nose_length)
+    m = v.build()
+    assert m.is_watertight and m.is_winding_consistent and m.volume > sled.analytic()["volume"]
+    areas = gmesh.region_areas(m)
+    assert {"nose", "iad_shell", "torus", "iad_back", "body", "base"} == set(areas)
+    assert areas["nose"] == pytest.approx(sled.analytic()["areas"]["nose"], rel=3e-3)
+    assert areas["iad_shell"] == pytest.approx(v.properties()["shell_area"], rel=5e-3)
+    assert gmesh.projected_area(m) == pytest.approx(v.reference_area, rel=1e-3)
+    assert 2 * m.bounds[1][1] == pytest.approx(d, rel=1e-3)
+
+
+def test_iad_needs_a_round_ellipsled():
+    with pytest.raises(ValueError, match="height must equal width"):
+        shapes.IADVehicle(body=shapes.Ellipsled(height=8.0), iad_diameter=30.0)
+    with pytest.raises(ValueError, match="iad_diameter"):
+        shapes.IADVehicle(body=shapes.Ellipsled(), iad_diameter=10.0)
