@@ -89,10 +89,13 @@ def test_ellipsleds_are_closed_bodies(length, width, aspect, fineness):
 
 
 @settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(d_iad=st.floats(12.0, 60.0), attach=st.floats(30.0, 65.0), rim_extra=st.floats(3.0, 20.0))
-def test_iad_vehicles_are_closed_bodies(d_iad, attach, rim_extra):
+@given(d_iad=st.floats(12.0, 60.0), attach=st.floats(30.0, 65.0), rim_extra=st.floats(3.0, 20.0),
+       sled=st.booleans())
+def test_iad_vehicles_are_closed_bodies(d_iad, attach, rim_extra, sled):
     rim = min(attach + rim_extra, 85.0)
-    v = shapes.IADVehicle(iad_diameter=d_iad, attach_angle_deg=attach, rim_angle_deg=rim)
+    body = shapes.Ellipsled() if sled else shapes.pathfinder_like(10.0)
+    v = shapes.IADVehicle(body=body, iad_diameter=d_iad, attach_angle_deg=attach,
+                          rim_angle_deg=rim)
     m = v.build(max_edge=d_iad / 25)
     assert m.is_watertight and m.is_winding_consistent and m.volume > 0
     assert gmesh.projected_area(m) == pytest.approx(v.reference_area, rel=0.01)
