@@ -511,12 +511,13 @@ class IADVehicle:
 
     @property
     def reference_area(self) -> float:
-        """Deployed area π D_IAD²/4, m²."""
-        return math.pi * self.iad_diameter**2 / 4
+        """Deployed area π D_IAD²/4, m² (the IAD's)."""
+        return self.iad.reference_area
 
     @property
     def reference_length(self) -> float:
-        return float(self.iad_diameter)
+        """Deployed diameter D_IAD, m."""
+        return self.iad.reference_length
 
     def properties(self) -> dict[str, float]:
         return self.iad.properties()
