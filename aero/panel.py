@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import os
 from collections import OrderedDict
 from dataclasses import dataclass
 
@@ -252,15 +253,42 @@ def _ray_origins(mesh, prep: _Prepared, samples: int) -> np.ndarray:
     return pts
 
 
+#: Rays per thread below which the occlusion query runs in the calling thread.
+_RAYS_PER_THREAD = 32_768
+_POOL = None
+
+
+def _ray_pool():
+    """A thread pool for embree queries (embree runs without the GIL), made on first use."""
+    global _POOL
+    if _POOL is None:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _POOL = ThreadPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 8)),
+                                   thread_name_prefix="aeroshell-rays")
+    return _POOL
+
+
 def _any_hit(mesh, origins: np.ndarray, directions: np.ndarray) -> np.ndarray:
     """Whether each ray hits the mesh: trimesh's embree scene with an occlusion query (3x
-    faster than ``intersects_any``, which finds the first hit) when available, else
-    ``mesh.ray.intersects_any`` (trimesh's own ray caster)."""
+    faster than ``intersects_any``, which finds the first hit) when available, in chunks on
+    a thread pool for many rays (2x on two cores), else ``mesh.ray.intersects_any``
+    (trimesh's own ray caster)."""
     scene = getattr(mesh.ray, "_scene", None)
     if scene is not None and hasattr(scene, "run"):
+        o = np.ascontiguousarray(origins, dtype=np.float32)
+        d = np.ascontiguousarray(directions, dtype=np.float32)
         try:
-            r = scene.run(np.ascontiguousarray(origins, dtype=np.float32),
-                          np.ascontiguousarray(directions, dtype=np.float32), query="OCCLUDED")
+            n = len(o)
+            workers = _ray_pool()._max_workers if n >= 2 * _RAYS_PER_THREAD else 1
+            if workers == 1:
+                r = scene.run(o, d, query="OCCLUDED")
+            else:
+                edges = np.linspace(0, n, workers + 1).astype(int)
+                parts = _ray_pool().map(
+                    lambda ab: scene.run(o[ab[0]:ab[1]], d[ab[0]:ab[1]], query="OCCLUDED"),
+                    list(zip(edges[:-1], edges[1:], strict=True)))
+                r = np.concatenate([np.asarray(x) for x in parts])
             return np.asarray(r) != -1
         except TypeError:  # an embree wrapper without the occlusion query
             pass
