@@ -32,6 +32,14 @@ PATHFINDER_BACKSHELL_HALF_ANGLE_DEG = 46.63
 #: meshes/README.md, where the consequence for the enclosed volume is shown).
 PATHFINDER_BACKSHELL_TOP_RATIO = 0.275
 
+#: Tension-cone defaults (aeroshell's; the paper does not tabulate its shells): shell
+#: half-angles at the attachment and the rim (deg), torus minor radius over the deployed
+#: diameter, and the thickness given to the membrane (m).
+IAD_ATTACH_ANGLE_DEG = 60.0
+IAD_RIM_ANGLE_DEG = 75.0
+IAD_TORUS_MINOR_RATIO = 0.04
+IAD_SHELL_THICKNESS = 0.02
+
 
 def _default_max_edge(size: float) -> float:
     return size / 60.0
@@ -304,10 +312,10 @@ class TensionCone(_RoundReference):
     diameter: float = 30.0
     attach_radius: float = 5.0
     attach_x: float = 0.0
-    attach_angle_deg: float = 60.0
-    rim_angle_deg: float = 75.0
-    torus_minor_ratio: float = 0.04
-    shell_thickness: float = 0.02
+    attach_angle_deg: float = IAD_ATTACH_ANGLE_DEG
+    rim_angle_deg: float = IAD_RIM_ANGLE_DEG
+    torus_minor_ratio: float = IAD_TORUS_MINOR_RATIO
+    shell_thickness: float = IAD_SHELL_THICKNESS
 
     def __post_init__(self) -> None:
         d = validate.positive("diameter", self.diameter, "m")
@@ -465,10 +473,10 @@ class IADVehicle:
 
     body: SphereCone | Ellipsled = field(default_factory=lambda: pathfinder_like(10.0))
     iad_diameter: float = 30.0
-    attach_angle_deg: float = 60.0
-    rim_angle_deg: float = 75.0
-    torus_minor_ratio: float = 0.04
-    shell_thickness: float = 0.02
+    attach_angle_deg: float = IAD_ATTACH_ANGLE_DEG
+    rim_angle_deg: float = IAD_RIM_ANGLE_DEG
+    torus_minor_ratio: float = IAD_TORUS_MINOR_RATIO
+    shell_thickness: float = IAD_SHELL_THICKNESS
 
     def __post_init__(self) -> None:
         if not isinstance(self.body, SphereCone | Ellipsled):

@@ -61,12 +61,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="ellipsled length, m [30]")
     q.add_argument("--nose-fineness", type=float, default=1.0,
                    help="ellipsled nose length / half-width [1]")
-    q.add_argument("--attach-angle", type=float, default=60.0,
-                   help="shell half-angle at the attachment, deg [60]")
-    q.add_argument("--rim-angle", type=float, default=75.0,
-                   help="shell half-angle at the torus, deg [75]")
-    q.add_argument("--torus-ratio", type=float, default=0.04,
-                   help="torus minor radius / deployed diameter [0.04]")
+    q.add_argument("--attach-angle", type=float, default=shapes.IAD_ATTACH_ANGLE_DEG,
+                   help="shell half-angle at the attachment, deg "
+                        f"[{shapes.IAD_ATTACH_ANGLE_DEG:g}]")
+    q.add_argument("--rim-angle", type=float, default=shapes.IAD_RIM_ANGLE_DEG,
+                   help=f"shell half-angle at the torus, deg [{shapes.IAD_RIM_ANGLE_DEG:g}]")
+    q.add_argument("--torus-ratio", type=float, default=shapes.IAD_TORUS_MINOR_RATIO,
+                   help="torus minor radius / deployed diameter "
+                        f"[{shapes.IAD_TORUS_MINOR_RATIO:g}]")
     q.add_argument("--alone", action="store_true", help="the IAD alone, without the rigid body")
     common(q)
 
