@@ -73,10 +73,10 @@ def atmosphere(k: float):
 @functools.lru_cache(maxsize=4)
 def _nominal_design(settings_json: str, seed: int) -> tuple:
     from sizing import flight_sizing as fs
-    from studies import evaluators, sizing_cases
+    from studies import sizing_cases
 
     problem = sizing_cases.problem(json.loads(settings_json))
-    res = fs.size_case(problem, evaluators._ga_options(problem, seed))
+    res = fs.size_case(problem, sizing_cases.ga_options(problem, seed))
     return tuple(res.optimum.x[v.name] for v in problem.variables)
 
 

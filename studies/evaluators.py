@@ -14,6 +14,8 @@ import json
 import math
 from collections.abc import Callable
 
+from studies import sizing_cases
+
 #: Settings the packaging evaluator reads from a case's ``vehicle`` table (not shape params).
 _VEHICLE_KEYS = ("label", "alpha_trim_deg", "max_edge")
 
@@ -127,15 +129,6 @@ def summarise(res) -> dict:
     return out
 
 
-def _ga_options(problem, seed: int, initial=()):
-    from sizing import optimise as op
-
-    ga = dict(problem.ga)
-    return op.GAOptions(population=int(ga.get("population", 24)),
-                        generations=int(ga.get("generations", 15)), seed=seed % 2**32,
-                        workers=1, executor="serial", progress=False, initial=tuple(initial))
-
-
 def size(case) -> dict:
     """Optimise a sizing case for payload (the paper's III.D loop) with the study's overrides.
 
@@ -165,7 +158,6 @@ def size(case) -> dict:
     Returns :func:`summarise` of the optimum.
     """
     from sizing import flight_sizing as fs
-    from studies import sizing_cases
 
     s = dict(case.settings)
     offset = s.pop("fpa_offset_deg", None)
@@ -182,7 +174,7 @@ def size(case) -> dict:
     fpa0 = nominal.optimum.x["entry.fpa_deg"]
     fixed = sizing_cases.problem({**s, "fpa_deg": fpa0 + offset})
     start = [nominal.optimum.x[v.name] for v in fixed.variables]
-    res = fs.size_case(fixed, _ga_options(fixed, case.seed, initial=(tuple(start),)))
+    res = fs.size_case(fixed, sizing_cases.ga_options(fixed, case.seed, initial=(tuple(start),)))
     out = summarise(res)
     out.update(nominal_payload=float(nominal.ledger.payload), nominal_fpa_deg=float(fpa0),
                fpa_deg=float(fpa0 + offset),
@@ -214,7 +206,6 @@ def evaluate_stored_design(settings: dict, design: dict) -> dict:
     import numpy as np
 
     from sizing import flight_sizing as fs
-    from studies import sizing_cases
 
     s = dict(settings)
     if s.get("fpa_offset_deg") is not None or s.get("from_nominal"):
@@ -252,7 +243,7 @@ def _best_of_restarts(problem, seed: int, restarts) -> dict:
     n = validate.integer("restarts", restarts, 1, 20)
     seeds = [seed] + [int(c.generate_state(1)[0])
                       for c in np.random.SeedSequence(seed).spawn(n - 1)]
-    runs = [fs.size_case(problem, _ga_options(problem, k)) for k in seeds]
+    runs = [fs.size_case(problem, sizing_cases.ga_options(problem, k)) for k in seeds]
 
     def rank(res):
         ok = bool(res.feasible and res.ledger.payload > 0)
@@ -272,7 +263,6 @@ _PERTURBATIONS = ("perturb", "perturb_factor", "multipliers", "k_structure", "k_
 
 def _from_nominal(s: dict) -> dict:
     from sizing import flight_sizing as fs
-    from studies import sizing_cases
 
     seed = int(s.get("nominal_seed", 1))
     base = {k: v for k, v in s.items() if k not in _PERTURBATIONS}
@@ -281,7 +271,8 @@ def _from_nominal(s: dict) -> dict:
     start = tuple(nominal.optimum.x[v.name] for v in problem.variables)
     perturbed = (s.get("perturb", "nominal") != "nominal"
                  or any(k in s for k in _PERTURBATIONS if k not in ("perturb", "perturb_factor")))
-    res = (fs.size_case(problem, _ga_options(problem, seed, initial=(start,))) if perturbed
+    res = (fs.size_case(problem, sizing_cases.ga_options(problem, seed, initial=(start,)))
+           if perturbed
            else nominal)
     out = summarise(res)
     out.update(nominal_payload=float(nominal.ledger.payload),
@@ -293,11 +284,10 @@ def _from_nominal(s: dict) -> dict:
 def _nominal_optimum(key: str):
     """The unperturbed case's optimum, once per process (``key``: its settings as JSON)."""
     from sizing import flight_sizing as fs
-    from studies import sizing_cases
 
     s = json.loads(key)
     problem = sizing_cases.problem(s)
-    return fs.size_case(problem, _ga_options(problem, int(s.get("nominal_seed", 1))))
+    return fs.size_case(problem, sizing_cases.ga_options(problem, int(s.get("nominal_seed", 1))))
 
 
 def dispersion(case) -> dict:

@@ -171,6 +171,18 @@ def _mesh_heating(case: str, alpha_deg: float, shape, sc: float):
     return flight_case.heating_from_table(table, shape, alpha_deg)
 
 
+def ga_options(problem, seed: int, initial=()):
+    """The GA options of a sizing problem's ``ga`` settings (population, generations; default
+    24 and 15) for one serial run from ``seed`` (reduced mod 2**32), optionally seeded with
+    ``initial`` designs."""
+    from sizing import optimise as op
+
+    ga = dict(problem.ga)
+    return op.GAOptions(population=int(ga.get("population", 24)),
+                        generations=int(ga.get("generations", 15)), seed=seed % 2**32,
+                        workers=1, executor="serial", progress=False, initial=tuple(initial))
+
+
 def problem(settings: dict):
     """The :class:`sizing.flight_sizing.SizingProblem` of a study case (see the module doc)."""
     from sizing import flight_sizing as fs
