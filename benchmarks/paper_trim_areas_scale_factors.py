@@ -1,6 +1,7 @@
-"""Issue 4 beside the paper: prints a Markdown table (paper / aeroshell / difference).
+"""Trim, areas, scale factors and Table 2 beside the paper: prints a Markdown table (paper /
+aeroshell / difference).
 
-Run: ``python benchmarks/paper_issue4.py`` (about 10 s). Resolution: the case meshes
+Run: ``python benchmarks/paper_trim_areas_scale_factors.py`` (about 10 s). Resolution: the case meshes
 (0.2 m sphere-cone, 0.4 m ellipsled) and a 0.05 m sphere-cone for the converged x_cp.
 """
 

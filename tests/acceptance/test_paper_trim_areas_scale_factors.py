@@ -1,4 +1,5 @@
-"""Issue 4 against the paper's published numbers (Steinfeldt et al., AIAA 2009-6684).
+"""Trim, areas, scale factors and Table 2 against the paper's published numbers (Steinfeldt
+et al., AIAA 2009-6684).
 
 Sections III.A (trim, Figure 2), III.C.2 (areas and scale factors, Eqs. 3 and 5), II (Table 2)
 and IV.C (scaled ellipsleds, ballistic coefficients). Where our definition makes a number
