@@ -19,14 +19,13 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import platform
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import machine  # noqa: E402  (benchmarks/machine.py)
+import numpy as np
 from roof import best_wall as _best  # noqa: E402  (benchmarks/roof.py: best wall time)
 
 
@@ -80,8 +79,7 @@ def main() -> int:
     from aero import heating_table as htab
     from geometry import shapes
 
-    out = {"machine": f"{platform.processor() or platform.machine()}, "
-                      f"{__import__('os').cpu_count()} cores, loaded by other engineers"}
+    out = {"machine": machine.describe().removeprefix("machine: ")}
     target = 20_000 if args.quick else 100_000
     me = 0.2 * (18880.0 / target) ** 0.5
     t = time.perf_counter()

@@ -35,7 +35,10 @@ import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import machine  # noqa: E402  (benchmarks/machine.py)
 import numpy as np
 
 #: Our body axes -> PySAGAS axes: (x, y, z) -> (-x, -z, -y) (a proper rotation).
@@ -175,6 +178,7 @@ def main(argv=None) -> int:
         print(f"PySAGAS python not found at {args.pysagas_python}: create the venv first "
               "(see the module docstring)", file=sys.stderr)
         return 1
+    print(machine.describe())
     machs = [6.0, 10.0, 15.0]
     alphas = [0.0, 2.0, 4.0, 6.0, 8.0, 10.0]
     out = run(args.pysagas_python, args.sections, machs, alphas, args.gamma)

@@ -11,9 +11,12 @@ constraints) and in the optimiser (pymoo and the bookkeeping around the evaluati
 from __future__ import annotations
 
 import argparse
-import os
-import platform
+import sys
 import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import machine  # noqa: E402  (benchmarks/machine.py)
 
 from sizing import flight_sizing as fs
 from sizing import optimise as op
@@ -39,8 +42,7 @@ def main() -> None:
     ap.add_argument("--population", type=int, default=24)
     ap.add_argument("--generations", type=int, default=15)
     a = ap.parse_args()
-    print(f"machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
-          f"python {platform.python_version()}; GA {a.population} x {a.generations}")
+    print(f"{machine.describe()}; GA {a.population} x {a.generations}")
     # warm the numba caches and the worker pool
     fs.evaluate_design(tuple(fs.load("msl").flight.bank.bank_deg), fs.load("msl"))
     for case in ("msl", "human"):

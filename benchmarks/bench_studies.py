@@ -18,9 +18,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 import tempfile
 import time
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import machine  # noqa: E402  (benchmarks/machine.py)
 
 
 def _study(n: int, population: int, generations: int):
@@ -67,6 +71,7 @@ def main(argv=None) -> dict:
     from studies import executors as _dask  # noqa: F401 - registers "dask"
     from studies import study as st
 
+    print(machine.describe())
     study = _study(args.cases, args.population, args.generations)
     t0 = time.perf_counter()
     evaluators.size(st.expand(study)[0])  # warm-up: numba cache and imports in this process

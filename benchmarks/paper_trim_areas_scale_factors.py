@@ -1,8 +1,8 @@
 """Trim, areas, scale factors and Table 2 beside the paper: prints a Markdown table (paper /
 aeroshell / difference).
 
-Run: ``python benchmarks/paper_trim_areas_scale_factors.py`` (about 10 s). Resolution: the case meshes
-(0.2 m sphere-cone, 0.4 m ellipsled) and a 0.05 m sphere-cone for the converged x_cp.
+Run: ``python benchmarks/paper_trim_areas_scale_factors.py`` (about 10 s). Resolution: the case
+meshes (0.2 m sphere-cone, 0.4 m ellipsled) and a 0.05 m sphere-cone for the converged x_cp.
 """
 
 from __future__ import annotations

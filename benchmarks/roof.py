@@ -6,11 +6,17 @@ Run alone: ``python benchmarks/roof.py``. Times are CPU time of the calling thre
 slow the figures less than wall-clock time would (they still share caches, memory bandwidth
 and, on a VM, the host).
 
-* **clock**: a chain of dependent scalar double additions (strict floating point, so the
-  compiler can neither reorder nor vectorise it) runs at the add latency: 4 cycles per add on
-  Intel Skylake to Sapphire Rapids, 3 on AMD Zen (set ``ADD_LATENCY_CYCLES``). The clock is
-  ``latency x adds / time``; ``/proc/cpuinfo`` MHz is printed beside it (on a VM it is the
-  nominal clock).
+* **clock**, vendor-neutral: a chain of dependent 64-bit integer operations ``s = (s ^ k) + x``
+  (an exclusive-or and an add per step, ``k`` and ``x`` known only at run time, so the
+  compiler can neither fold nor vectorise the chain; it unrolls it, which keeps every step
+  dependent). A scalar integer add or exclusive-or has a latency of one cycle on every x86-64
+  core of either vendor (Intel since the P6, AMD since the K7) and on AArch64 cores, so the
+  chain runs at ``INT_CHAIN_CYCLES`` = 2 cycles per step whatever the machine: the clock is
+  ``2 x steps / time``. The old probe, a chain of double additions, assumed the
+  floating-point add latency, which is not vendor-neutral (4 cycles on Intel Skylake to
+  Sapphire Rapids, 3 on AMD Zen 2-4, 2 on Zen 5); it is kept as a measured diagnostic:
+  ``fadd_latency_cycles`` is the double-add latency in cycles of the measured clock.
+  ``/proc/cpuinfo`` MHz is printed beside it (on a VM it is the nominal clock).
 * **FMA roof**: twelve independent accumulators ``s_k += a[i] * x_k`` over an L1-resident
   array (one load per twelve FMAs), compiled like the kernels (``fastmath``, the same vector
   width LLVM picks for them): lane-FMAs per second.
@@ -24,10 +30,20 @@ import os
 import time
 
 import numpy as np
+from machine import cpu_model
 from numba import njit
 
-#: Latency (cycles) of a dependent scalar double add: Intel Skylake..Sapphire Rapids 4.
-ADD_LATENCY_CYCLES = 4
+#: Cycles per step of :func:`_int_chain`: a dependent exclusive-or and add, one cycle each on
+#: every x86-64 and AArch64 core.
+INT_CHAIN_CYCLES = 2
+
+
+@njit(cache=True)
+def _int_chain(n, k, x):
+    s = x
+    for _ in range(n):
+        s = (s ^ k) + x
+    return s
 
 
 @njit(cache=True)
@@ -129,25 +145,14 @@ def cpuinfo_mhz() -> float | None:
     return None
 
 
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    import platform
-
-    return platform.processor() or "unknown"
-
-
 def measure(quick: bool = False) -> dict:
     """Clock (Hz), single-core FMA rate (lane-FMA/s) and read bandwidths (B/s)."""
+    _int_chain(10, 3, 5)
     _add_chain(10, 1.0)
     n = 20_000_000 if quick else 100_000_000
-    t, _ = best_cpu(lambda: _add_chain(n, 1.0))
-    clock = ADD_LATENCY_CYCLES * n / t
+    t, _ = best_cpu(lambda: _int_chain(n, 0x5BD1E995, 7))
+    clock = INT_CHAIN_CYCLES * n / t
+    t_add, _ = best_cpu(lambda: _add_chain(n, 1.0))
 
     a = np.random.default_rng(0).random(256)
     x = np.random.default_rng(1).random(12)
@@ -167,7 +172,8 @@ def measure(quick: bool = False) -> dict:
         t, _ = best_cpu(lambda arr=arr, reps=reps: _read_probe(arr, reps), repeat=3)
         bw[name] = size * reps / t
     return {"cpu": cpu_model(), "cores": os.cpu_count(), "cpuinfo_MHz": cpuinfo_mhz(),
-            "clock_Hz": clock, "add_latency_cycles": ADD_LATENCY_CYCLES,
+            "clock_Hz": clock, "clock_probe": "integer xor-add chain, 2 cycles/step",
+            "fadd_latency_cycles": t_add * clock / n,
             "fma_lane_per_s": fma, "fma_per_cycle": fma / clock, "read_B_per_s": bw,
             "loadavg": os.getloadavg()}
 
@@ -177,8 +183,9 @@ def describe(r: dict) -> str:
     mhz = f"{r['cpuinfo_MHz']:.0f} MHz in /proc/cpuinfo" if r["cpuinfo_MHz"] else "no cpuinfo"
     la = ", ".join(f"{x:.1f}" for x in r["loadavg"])
     return (f"machine: {r['cpu']}, {r['cores']} cores, load average {la}\n"
-            f"clock: {r['clock_Hz'] / 1e9:.2f} GHz measured (dependent add chain, "
-            f"{r['add_latency_cycles']} cycles/add assumed; {mhz})\n"
+            f"clock: {r['clock_Hz'] / 1e9:.2f} GHz measured (dependent integer xor-add chain, "
+            f"1 cycle per operation on any x86-64; {mhz}); double-add latency measured "
+            f"{r['fadd_latency_cycles']:.2f} cycles\n"
             f"roof, one core: {r['fma_lane_per_s'] / 1e9:.1f} G lane-FMA/s "
             f"({r['fma_per_cycle']:.1f} per cycle); read {bw}")
 

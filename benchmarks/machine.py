@@ -1,0 +1,47 @@
+"""The machine a benchmark ran on, in one line (standard library only, so a peer's venv can
+import it too): the CPU's model name with its family and model numbers, cores, Python and
+the load average. Every timed benchmark prints it (benchmarks/README.md)."""
+
+from __future__ import annotations
+
+import os
+import platform
+
+
+def cpu_model() -> str:
+    """The CPU's model name with its family and model numbers (a cloud VM's name alone,
+    e.g. "AMD EPYC", does not tell a Zen 4 from a Zen 5: AMD family 25 is Zen 3/4, 26 Zen 5;
+    Intel family 6 with the model number telling Skylake-SP (85) from Sapphire Rapids
+    (143))."""
+    info: dict[str, str] = {}
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if not line.strip():
+                    if info:
+                        break
+                    continue
+                key, _, val = line.partition(":")
+                key = key.strip()
+                if key in ("model name", "cpu family", "model") and key not in info:
+                    info[key] = val.strip()
+    except OSError:
+        pass
+    if "model name" not in info:
+        return platform.processor() or platform.machine() or "unknown"
+    extra = ", ".join(f"{k} {info[k]}" for k in ("cpu family", "model") if k in info)
+    return f"{info['model name']} ({extra})" if extra else info["model name"]
+
+
+def describe() -> str:
+    """``machine: MODEL (cpu family F, model M), N cores, python X.Y.Z, load average a, b, c``."""
+    try:
+        la = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    except OSError:
+        la = "unknown"
+    return (f"machine: {cpu_model()}, {os.cpu_count()} cores, python "
+            f"{platform.python_version()}, load average {la}")
+
+
+if __name__ == "__main__":
+    print(describe())
