@@ -196,3 +196,32 @@ def test_batch_kernel_gives_the_single_runs_answers():
         assert {eom.ST_TEND: "end", eom.ST_EVENT: "event"}[status[k]] == s.status
         assert tf[k] == pytest.approx(s.t, abs=1e-12)
     assert (status == eom.ST_EVENT).sum() >= 2  # the steeper ones reach 10 km
+
+
+def test_borrowed_views_see_the_same_data_and_take_no_reference():
+    """``eom._borrowed`` (a numba intrinsic: the array without its memory owner) reads the
+    caller's data in place and neither takes nor drops a reference, on the numba this runs
+    (pyproject pins the versions it is tested on: 0.59.1 and 0.68.1)."""
+    import sys
+
+    from numba import njit
+
+    @njit
+    def through_borrowed(a, out):
+        b = eom._borrowed(a)
+        s = 0.0
+        for i in range(b.shape[0]):
+            s += b[i] * (i + 1)
+        c = eom._borrowed(out)
+        c[0] = s  # a write through the view lands in the caller's array
+        return s
+
+    a = np.linspace(0.5, 3.0, 11)
+    out = np.zeros(1)
+    expected = float(np.sum(a * np.arange(1, 12)))
+    through_borrowed(a, out)
+    before = sys.getrefcount(a), sys.getrefcount(out)
+    for _ in range(2000):
+        s = through_borrowed(a, out)
+    assert (sys.getrefcount(a), sys.getrefcount(out)) == before
+    assert s == pytest.approx(expected, rel=1e-15) and out[0] == s
