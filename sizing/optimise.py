@@ -119,27 +119,31 @@ class OptimisationResult:
     binding: str | None = None
     timing: dict = field(default_factory=dict)
 
-    def plot(self, path) -> None:
-        """Write the convergence plot (best and mean feasible objective per generation)."""
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        from geometry.files import atomic_path
+    def figure(self, ylabel: str = "objective"):
+        """The convergence plot (best and mean feasible objective per generation) as a
+        matplotlib Figure (made without pyplot); ``ylabel`` names the objective and its unit
+        (``aeroshell size``: "payload (kg)")."""
+        from geometry.plotting import subplots
 
         h = self.history
-        fig, ax = plt.subplots(figsize=(6, 4))
+        fig, ax = subplots(figsize=(6, 4))
         ax.plot(h["generation"], h["best"], "o-", label="best feasible")
         ax.plot(h["generation"], h["mean_feasible"], ".--", label="mean feasible")
         ax.set_xlabel("generation")
-        ax.set_ylabel("objective")
+        ax.set_ylabel(ylabel)
         ax.grid(True, alpha=0.3)
         ax.legend()
         fig.tight_layout()
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, format=str(path).rsplit(".", 1)[-1])
-        plt.close(fig)
+        return fig
+
+    def plot(self, path, ylabel: str = "objective"):
+        """Write :meth:`figure` to ``path`` (atomically; the format from the suffix) and
+        return the Figure."""
+        from geometry.plotting import save
+
+        fig = self.figure(ylabel)
+        save(fig, path)
+        return fig
 
 
 def _timed(payload):

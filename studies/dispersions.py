@@ -172,18 +172,14 @@ def plot(frame, path) -> None:
         Path(tmp).write_bytes(data)
 
 
-def png(frame) -> bytes:
-    """Payload histogram and the probability of violating each constraint (PNG bytes)."""
-    import io
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def figure(frame):
+    """Payload histogram and the probability of violating each constraint, as a matplotlib
+    Figure (made without pyplot)."""
+    from geometry.plotting import subplots
 
     s = summary(frame)
     ok = frame[frame["status"] == "ok"] if "status" in frame else frame
-    fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.6), dpi=110)
+    fig, (a, b) = subplots(1, 2, figsize=(9, 3.6), dpi=110)
     a.hist(np.asarray(ok["payload"], float) / 1e3, bins=max(5, int(np.sqrt(len(ok)))),
            color="0.6", edgecolor="k")
     if "payload" in s:
@@ -198,7 +194,11 @@ def png(frame) -> bytes:
     b.set_xlim(0, 1)
     b.set_xlabel("probability of violation")
     fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    plt.close(fig)
-    return buf.getvalue()
+    return fig
+
+
+def png(frame) -> bytes:
+    """:func:`figure` as PNG bytes."""
+    from geometry.plotting import png_bytes
+
+    return png_bytes(figure(frame))

@@ -14,8 +14,6 @@ Each returns ``[(name, png bytes)]`` (empty when the frame lacks the columns it 
 
 from __future__ import annotations
 
-import io
-
 from studies import headlines as hl
 
 _STYLE = {(hl.BLUNT, 4.0): ("tab:blue", "-", "sphere-cone, orbit (4 km/s)"),
@@ -27,28 +25,18 @@ _DEC = {"iad20": ("20 m IAD", "o"), "iad30": ("30 m IAD", "s"), "iad50": ("50 m 
 _ROWS = ("heatshield", "backshell", "propulsion", "descent_propellant", "other", "payload")
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def _png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.tight_layout()
-    fig.savefig(buf, format="png")
-    _plt().close(fig)
-    return buf.getvalue()
+    from geometry.plotting import png_bytes
+
+    return png_bytes(fig)
 
 
 def fig8(frame):
     if hl._trades(frame) is None:
         return []
-    plt = _plt()
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4), dpi=110)
+    from geometry.plotting import subplots
+
+    fig, (a, b) = subplots(1, 2, figsize=(10, 4), dpi=110)
     any_line = False
     for (veh, v), (c, ls, label) in _STYLE.items():
         bst = hl.best(frame, veh, v)
@@ -59,7 +47,6 @@ def fig8(frame):
         b.plot(m, [bst[k][0] for k in m], color=c, ls=ls, marker="o", label=label)
         any_line = True
     if not any_line:
-        plt.close(fig)
         return []
     for ax, y in ((a, "payload mass fraction"), (b, "payload mass (t)")):
         ax.set_xlabel("entry mass (t)")
@@ -76,8 +63,9 @@ def fig10_13(frame):
     f = hl._trades(frame)
     if f is None:
         return []
-    plt = _plt()
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7), dpi=110, sharex=True)
+    from geometry.plotting import subplots
+
+    fig, axes = subplots(2, 2, figsize=(10, 7), dpi=110, sharex=True)
     panels = [((hl.BLUNT, 4.0), "Fig. 10"), ((hl.BLUNT, 6.75), "Fig. 11"),
               ((hl.SLENDER, 4.0), "Fig. 12"), ((hl.SLENDER, 6.75), "Fig. 13")]
     for ax, ((veh, v), fig_no) in zip(axes.flat, panels, strict=True):
@@ -115,8 +103,9 @@ def breakdown(frame):
 def _bars(labels, fractions, keys, title):
     import numpy as np
 
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(8, 0.35 * len(labels) + 1.5), dpi=110)
+    from geometry.plotting import subplots
+
+    fig, ax = subplots(figsize=(8, 0.35 * len(labels) + 1.5), dpi=110)
     left = np.zeros(len(labels))
     for j, k in enumerate(keys):
         w = np.array([f[j] for f in fractions])
@@ -153,11 +142,12 @@ def scaling(frame):
 def sensitivity(frame):
     if "perturb" not in frame or "payload_t" not in frame:
         return []
-    plt = _plt()
+    from geometry.plotting import subplots
+
     f = frame[(frame["status"] == "ok") & frame["perturb"].notna()]
     if "case_label" in f:
         f = f[f["case_label"].isna()]
-    fig, ax = plt.subplots(figsize=(8, 4), dpi=110)
+    fig, ax = subplots(figsize=(8, 4), dpi=110)
     groups = list(f.groupby("vehicle"))
     order = [p for p in dict.fromkeys(f["perturb"]) if p != "nominal"]
     width = 0.8 / max(len(groups), 1)
@@ -190,9 +180,10 @@ def sensitivity(frame):
 def fpa(frame):
     if "delta_payload" not in frame or "fpa_offset_deg" not in frame:
         return []  # delta_payload alone: a sensitivity study's (from_nominal)
-    plt = _plt()
+    from geometry.plotting import subplots
+
     f = frame[frame["status"] == "ok"].sort_values("fpa_offset_deg")
-    fig, ax = plt.subplots(figsize=(5, 3.5), dpi=110)
+    fig, ax = subplots(figsize=(5, 3.5), dpi=110)
     ax.bar([f"{x:+.2f}" for x in f["fpa_offset_deg"]], f["delta_payload"], color="0.5")
     ax.axhline(18, color="k", ls="--", lw=0.8, label="paper: 18 kg")
     ax.axhline(-18, color="k", ls="--", lw=0.8)

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import base64
 import html
-import io
 from pathlib import Path
 
 from studies.store import FILENAME, Store
@@ -89,10 +88,7 @@ def _flat(frame):
 
 
 def _plots(frame, definition: dict) -> list[tuple[str, bytes]]:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from geometry.plotting import png_bytes, subplots
 
     factors = list(definition.get("factors", {}))
     numeric = [f for f in factors if frame[f].map(lambda v: isinstance(v, (int, float))
@@ -108,7 +104,7 @@ def _plots(frame, definition: dict) -> list[tuple[str, bytes]]:
                    lambda v: isinstance(v, (int, float)) and not isinstance(v, bool)).all()]
     out = []
     for y in results:
-        fig, ax = plt.subplots(figsize=(5.5, 3.6), dpi=110)
+        fig, ax = subplots(figsize=(5.5, 3.6), dpi=110)
         groups = ok.groupby(others, sort=False) if others else [((), ok)]
         for key, g in groups:
             g = g.sort_values(x)
@@ -121,11 +117,7 @@ def _plots(frame, definition: dict) -> list[tuple[str, bytes]]:
         ax.grid(alpha=0.3)
         if others:
             ax.legend(fontsize=7)
-        fig.tight_layout()
-        buf = io.BytesIO()
-        fig.savefig(buf, format="png")
-        plt.close(fig)
-        out.append((y, buf.getvalue()))
+        out.append((y, png_bytes(fig)))
     return out
 
 

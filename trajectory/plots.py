@@ -27,26 +27,20 @@ def _ground(ax, h) -> None:
     sec.set_ylabel("above the MOLA areoid (km)")
 
 
-def write(result, folder) -> list[Path]:
-    """Write the four PNG plots of ``result`` into ``folder`` (created if missing), each
-    coloured by flight phase; returns their paths (written atomically)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from geometry.files import atomic_path
+def figures(result) -> dict:
+    """The four plots of ``result`` as matplotlib Figures (made without pyplot: nothing of a
+    notebook's backend changes), each coloured by flight phase: ``{name: Figure}`` with the
+    names of :data:`PLOTS` (``altitude_velocity``, ``deceleration``, ``heat_rate``,
+    ``dynamic_pressure``)."""
+    from geometry.plotting import subplots
 
     h = result.history
     if h is None:
         raise ValueError("the flight was run without a history (history=False): nothing to plot")
-    out = Path(folder)
-    if out.exists() and not out.is_dir():
-        raise ValueError(f"plot folder {str(out)!r} exists and is not a folder")
-    paths = []
     name = result.summary.get("name", "flight")
+    out = {}
     for fname, x, y, xl, yl, scale in PLOTS:
-        fig, ax = plt.subplots(figsize=(6.4, 4.4))
+        fig, ax = subplots(figsize=(6.4, 4.4))
         for phase, g in h.groupby("phase", sort=False):
             ax.plot(g[x], g[y] * (scale if y != "deceleration_g" else 1.0), ".", ms=2,
                     label=phase)
@@ -58,9 +52,16 @@ def write(result, folder) -> list[Path]:
         ax.grid(alpha=0.3)
         ax.legend(markerscale=4)
         fig.tight_layout()
-        p = out / f"{fname}.png"
-        with atomic_path(p) as tmp:
-            fig.savefig(tmp, dpi=110)
-        plt.close(fig)
-        paths.append(p)
-    return paths
+        out[fname] = fig
+    return out
+
+
+def write(result, folder) -> list[Path]:
+    """Write the four PNG plots of :func:`figures` into ``folder`` (created if missing);
+    returns their paths (written atomically)."""
+    from geometry.plotting import save
+
+    out = Path(folder)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"plot folder {str(out)!r} exists and is not a folder")
+    return [save(fig, out / f"{fname}.png", dpi=110) for fname, fig in figures(result).items()]

@@ -20,6 +20,22 @@ class FlightResult:
     summary: dict
     config: object = None
 
+    def __repr__(self) -> str:
+        s = self.summary or {}
+        rows = "no history" if self.history is None else f"{len(self.history)} history rows"
+        td = s.get("touchdown") or {}
+        end = (f"touchdown at {td['speed']:.3g} m/s" if td.get("speed") is not None
+               else f"reason: {s.get('reason')!r}" if s.get("reason") else "no touchdown")
+        return (f"FlightResult({s.get('name', 'flight')!r}, feasible={s.get('feasible')}, "
+                f"peak deceleration {s.get('peak_deceleration_g', float('nan')):.3g} g, "
+                f"{end}, {rows})")
+
+    def figures(self) -> dict:
+        """The flight's plots as matplotlib Figures (:func:`trajectory.plots.figures`)."""
+        from trajectory import plots
+
+        return plots.figures(self)
+
     def write(self, path):
         """Write the history as ``.parquet`` or ``.csv`` (by suffix) atomically, with the
         summary in the metadata (Parquet key ``aeroshell``; CSV first line

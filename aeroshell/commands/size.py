@@ -113,7 +113,7 @@ def _write(d: Path, res, fold: bool) -> None:
     if res.optimum.history is not None:
         with atomic_path(d / "convergence.csv") as tmp:
             res.optimum.history.to_csv(tmp, index=False)
-        res.optimum.plot(d / "convergence.png")
+        res.optimum.plot(d / "convergence.png", ylabel="payload (kg)")
 
 
 def _format(doc: dict, res, fold: bool) -> str:
