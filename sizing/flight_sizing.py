@@ -278,7 +278,9 @@ def evaluate_design(x, problem: SizingProblem, keep: bool = False) -> op.Evaluat
     flight = apply(problem.flight, problem.variables, x)
     if problem.sizing.fly_jettisons:
         flight = dataclasses.replace(flight, jettison=lg.Jettison(problem.sizing))
-    res = tfly.fly(flight, history=True, stride=5)
+    # the loop reads columns only: numpy columns, no DataFrame; the kept flight (the optimum,
+    # written by `size -o`) has its DataFrame
+    res = tfly.fly(flight, history=True if keep else "columns", stride=5)
     t1 = time.perf_counter()
     led = lg.size_flight(res, problem.sizing)
     cons = tuple(cs.evaluate(res, led, crew=problem.crew, curve=problem.curve,

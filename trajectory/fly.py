@@ -25,7 +25,7 @@ from trajectory import descent as descent_mod
 from trajectory import eom, heating, segment
 from trajectory.decelerators import IAD, Parachute, Retropropulsion
 from trajectory.planet import G0, MARS, Planet, inertial_to_relative
-from trajectory.result import FlightResult, clean_json, read_flight  # noqa: F401
+from trajectory.result import FlightResult, HistoryColumns, clean_json, read_flight  # noqa: F401
 from trajectory.segment import AeroArrays, Event, Thrust
 
 #: History columns (other modules build on these names); altitudes in m above the reference
@@ -256,10 +256,13 @@ def _run(cfg, aero, thrust, y, t, events, dt=None, t_limit=None, history=True, s
                        alt_floor=cfg.ground_altitude - 50e3, history=history)
 
 
-def fly(config: FlightConfig, history: bool = True, stride: int = 1) -> FlightResult:
+def fly(config: FlightConfig, history: bool | str = True, stride: int = 1) -> FlightResult:
     """Fly ``config`` from the entry interface to touchdown (or to the event that ends it).
 
-    ``history=False`` keeps only the summary (faster, for optimisers); ``stride`` writes
+    ``history=True`` gives the history as a pandas DataFrame (:data:`HISTORY_COLUMNS`);
+    ``history="columns"`` the same columns as numpy arrays
+    (:class:`trajectory.result.HistoryColumns`, what the sizing loop reads: no DataFrame is
+    built in an optimisation); ``history=False`` keeps only the summary. ``stride`` writes
     every ``stride``-th step to the history.
     """
     cfg = config
@@ -448,7 +451,8 @@ def fly(config: FlightConfig, history: bool = True, stride: int = 1) -> FlightRe
                        descent_info, heat_load_shield)
     summary["jettisons"] = clean_json(jettisons)
     summary["final"] = clean_json(_state_dict(cfg, "final", t, y))
-    hist = _history(cfg, phases) if history else None
+    hist = (None if not history else _columns(cfg, phases) if history == "columns"
+            else _history(cfg, phases))
     return FlightResult(hist, summary, cfg)
 
 
@@ -515,29 +519,36 @@ def _summary(cfg, phases, events, touchdown, feasible, reason, deploy_state, dre
     return clean_json(s)
 
 
+def _columns(cfg, phases) -> HistoryColumns:
+    """The history as numpy columns (:data:`HISTORY_COLUMNS`), concatenated over the phases."""
+    parts = [(ph, ph.seg.out) for ph in phases if len(ph.seg.out)]
+    o = np.concatenate([x for _, x in parts]) if len(parts) > 1 else parts[0][1]
+    n = [len(x) for _, x in parts]
+    alt = o[:, eom.C_ALT]
+    bank = np.concatenate([np.degrees(x[:, eom.C_BANK]) if ph.name == "entry"
+                           else np.zeros(len(x)) for ph, x in parts])
+    with np.errstate(invalid="ignore"):  # a diverged flight's NaN heading stays NaN, quietly
+        heading = np.degrees(o[:, eom.C_PSI]) % 360.0
+    cols = {
+        "t": o[:, eom.C_T], "altitude": alt,
+        "altitude_areoid": cfg.datum.areoid_height(alt), "altitude_agl": cfg.datum.agl(alt),
+        "speed": o[:, eom.C_V], "fpa_deg": np.degrees(o[:, eom.C_GAM]),
+        "heading_deg": heading,
+        "lat_deg": np.degrees(o[:, eom.C_LAT]), "lon_deg": np.degrees(o[:, eom.C_LON]),
+        "mach": o[:, eom.C_MACH], "density": o[:, eom.C_RHO],
+        "dynamic_pressure": o[:, eom.C_QDYN], "deceleration_g": o[:, eom.C_ACC] / G0,
+        "heat_rate": o[:, eom.C_HEAT], "heat_load": o[:, eom.C_Q], "mass": o[:, eom.C_M],
+        "thrust": o[:, eom.C_THRUST],
+        "alpha_deg": np.repeat([float(ph.alpha_deg) for ph, _ in parts], n),
+        "bank_deg": bank,
+        "phase": np.repeat(np.array([ph.name for ph, _ in parts], dtype=object), n)}
+    return HistoryColumns({k: cols[k] for k in HISTORY_COLUMNS})
+
+
 def _history(cfg, phases):
     import pandas as pd
 
-    frames = []
-    for ph in phases:
-        o = ph.seg.out
-        if not len(o):
-            continue
-        frames.append(pd.DataFrame({
-            "t": o[:, eom.C_T], "altitude": o[:, eom.C_ALT],
-            "altitude_areoid": cfg.datum.areoid_height(o[:, eom.C_ALT]),
-            "altitude_agl": cfg.datum.agl(o[:, eom.C_ALT]), "speed": o[:, eom.C_V],
-            "fpa_deg": np.degrees(o[:, eom.C_GAM]),
-            "heading_deg": np.degrees(o[:, eom.C_PSI]) % 360.0,
-            "lat_deg": np.degrees(o[:, eom.C_LAT]), "lon_deg": np.degrees(o[:, eom.C_LON]),
-            "mach": o[:, eom.C_MACH], "density": o[:, eom.C_RHO],
-            "dynamic_pressure": o[:, eom.C_QDYN], "deceleration_g": o[:, eom.C_ACC] / G0,
-            "heat_rate": o[:, eom.C_HEAT], "heat_load": o[:, eom.C_Q], "mass": o[:, eom.C_M],
-            "thrust": o[:, eom.C_THRUST], "alpha_deg": np.full(len(o), float(ph.alpha_deg)),
-            "bank_deg": np.degrees(o[:, eom.C_BANK]) if ph.name == "entry"
-            else np.zeros(len(o)), "phase": ph.name}))
-    df = pd.concat(frames, ignore_index=True)
-    return df.loc[:, list(HISTORY_COLUMNS)]
+    return pd.DataFrame(dict(_columns(cfg, phases).items()))
 
 
 # ---------------------------------------------------------------------------- helpers

@@ -85,3 +85,44 @@ def clean_json(obj):
     if isinstance(obj, float) and not math.isfinite(obj):
         return None
     return obj
+
+
+class HistoryColumns:
+    """A flight history as numpy columns, for loops that read columns and never need a
+    DataFrame (the sizing GA: ``fly(..., history="columns")``).
+
+    ``h["speed"]`` is the column (a numpy array), ``"mach" in h`` tests a column, ``len(h)``
+    is the number of rows (as a DataFrame's), ``h.columns`` the column names in order;
+    :meth:`frame` builds the pandas DataFrame.
+    """
+
+    __slots__ = ("_cols", "_rows")
+
+    def __init__(self, columns: dict):
+        self._cols = dict(columns)
+        self._rows = len(next(iter(self._cols.values()))) if self._cols else 0
+
+    def __getitem__(self, name: str):
+        return self._cols[name]
+
+    def __contains__(self, name) -> bool:
+        return name in self._cols
+
+    def __len__(self) -> int:
+        return self._rows
+
+    @property
+    def columns(self) -> list[str]:
+        return list(self._cols)
+
+    def items(self):
+        return self._cols.items()
+
+    def frame(self):
+        """The columns as a pandas DataFrame."""
+        import pandas as pd
+
+        return pd.DataFrame(self._cols)
+
+    def __repr__(self) -> str:
+        return f"HistoryColumns({self._rows} rows: {', '.join(self._cols)})"
