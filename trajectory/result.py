@@ -74,6 +74,13 @@ def read_flight(path) -> FlightResult:
 
 def clean_json(obj):
     """NaN and infinities to None, numpy scalars and arrays to Python (for JSON)."""
+    t = type(obj)
+    if t is float:  # the common leaves first, by exact type (a flight's summary: ~230 of them)
+        return obj if math.isfinite(obj) else None
+    if t is str or t is int or t is bool or obj is None:
+        return obj
+    if t is dict:
+        return {k if type(k) is str else str(k): clean_json(v) for k, v in obj.items()}
     if isinstance(obj, dict):
         return {str(k): clean_json(v) for k, v in obj.items()}
     if isinstance(obj, list | tuple):
