@@ -12,9 +12,9 @@ import os
 from pathlib import Path
 
 import numpy as np
-import trimesh
 
 from geometry import validate
+from geometry._lazy import trimesh
 from geometry.files import atomic_path
 from geometry.properties import default_reference, problems
 

@@ -12,10 +12,10 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import trimesh
 
 from geometry import profiles, validate
 from geometry import tension_cone as tc
+from geometry._lazy import trimesh
 from geometry.ellipsled import Ellipsled
 from geometry.mesh import from_profile, sections_for
 from geometry.profiles import Segment

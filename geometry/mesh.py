@@ -23,9 +23,9 @@ import os
 from collections.abc import Sequence
 
 import numpy as np
-import trimesh
 
 from geometry import validate
+from geometry._lazy import trimesh
 
 # geometry.exchange and geometry.properties: re-exported, importable from here as before.
 from geometry.exchange import EXPORT_FORMATS, IMPORT_SIZE_RANGE, REFERENCE_TAG, export, load

@@ -12,7 +12,8 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-import trimesh
+
+from geometry._lazy import trimesh
 
 __all__ = [
     "check",

@@ -19,9 +19,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import trimesh
 
 from geometry import profiles, validate
+from geometry._lazy import trimesh
 
 # The shapes and their constants (ellipsled, iad, shape_base, sphere_cone): re-exported,
 # importable from here as before.

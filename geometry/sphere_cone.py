@@ -11,9 +11,8 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-import trimesh
-
 from geometry import profiles, validate
+from geometry._lazy import trimesh
 from geometry.mesh import from_profile, sections_for
 from geometry.profiles import Segment
 from geometry.shape_base import SIZE_RANGE, _dimension, _edge, _fields, _RoundReference, _secondary

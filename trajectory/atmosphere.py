@@ -2,9 +2,10 @@
 
 Every model becomes the same plain arrays for the kernel (:attr:`Atmosphere.kernel_arrays`):
 ``ln rho``, ``ln p`` and ``T`` against altitude, interpolated by a monotone cubic (PCHIP,
-scipy) through the given points, sampled on a uniform grid of :data:`GRID_STEP` (25 m) with
-the PCHIP derivatives and evaluated in the kernel by cubic Hermite interpolation (C1 in
-altitude; it reproduces the table points exactly and an exponential exactly).
+:func:`pchip`, scipy's to the bit) through the given points, sampled on a uniform grid of
+:data:`GRID_STEP` (25 m) with the PCHIP derivatives and evaluated in the kernel by cubic
+Hermite interpolation (C1 in altitude; it reproduces the table points exactly and an
+exponential exactly).
 
 Beyond the table
 ----------------
@@ -147,9 +148,51 @@ def _slope(h: np.ndarray, y: np.ndarray, top: bool) -> float:
     return float(np.polyfit(h[sel], y[sel], 1)[0])
 
 
-def _kernel_arrays(atm: Atmosphere) -> tuple[np.ndarray, np.ndarray]:
-    from scipy.interpolate import PchipInterpolator
+def _pchip_edge(h0: float, h1: float, m0: float, m1: float) -> float:
+    d = ((2 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
+    if np.sign(d) != np.sign(m0):
+        return 0.0
+    if np.sign(m0) != np.sign(m1) and abs(d) > 3.0 * abs(m0):
+        return 3.0 * m0
+    return float(d)
 
+
+def pchip(x: np.ndarray, y: np.ndarray, xi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The PCHIP interpolant (Fritsch-Carlson, shape-preserving; one-sided three-point ends,
+    Moler's pchiptx) of ``y(x)`` and its derivative at ``xi`` (``x`` strictly increasing).
+
+    The same operations, in the same order, as ``scipy.interpolate.PchipInterpolator`` and
+    its ``PPoly`` evaluation, so the numbers are bit for bit scipy's (a unit test compares):
+    here so that flying a case does not import ``scipy.interpolate`` (about 0.8 s, with
+    scipy.spatial and scipy.sparse)."""
+    hk = x[1:] - x[:-1]
+    mk = (y[1:] - y[:-1]) / hk
+    if y.size == 2:
+        dk = np.array([mk[0], mk[0]])
+    else:
+        smk = np.sign(mk)
+        flat = (smk[1:] != smk[:-1]) | (mk[1:] == 0) | (mk[:-1] == 0)
+        w1 = 2 * hk[1:] + hk[:-1]
+        w2 = hk[1:] + 2 * hk[:-1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            whmean = (w1 / mk[:-1] + w2 / mk[1:]) / (w1 + w2)
+        dk = np.zeros_like(y)
+        dk[1:-1][~flat] = 1.0 / whmean[~flat]
+        dk[0] = _pchip_edge(hk[0], hk[1], mk[0], mk[1])
+        dk[-1] = _pchip_edge(hk[-1], hk[-2], mk[-1], mk[-2])
+    dx = np.diff(x)
+    slope = np.diff(y) / dx
+    t = (dk[:-1] + dk[1:] - 2 * slope) / dx
+    c0, c1, c2, c3 = t / dx, (slope - dk[:-1]) / dx - t, dk[:-1], y[:-1]
+    i = np.clip(np.searchsorted(x, xi, side="right") - 1, 0, x.size - 2)
+    s = xi - x[i]
+    s2 = s * s
+    value = ((c3[i] + c2[i] * s) + c1[i] * s2) + c0[i] * (s2 * s)
+    slope_at = (c2[i] + (c1[i] * s) * 2.0) + (c0[i] * s2) * 3.0
+    return value, slope_at
+
+
+def _kernel_arrays(atm: Atmosphere) -> tuple[np.ndarray, np.ndarray]:
     h = atm.altitude
     cols = [np.log(atm.density), np.log(atm.pressure), atm.temperature]
     n = int(math.ceil((h[-1] - h[0]) / GRID_STEP)) + 1
@@ -158,9 +201,7 @@ def _kernel_arrays(atm: Atmosphere) -> tuple[np.ndarray, np.ndarray]:
     grid[-1] = h[-1]
     arr = np.empty((n, 6))
     for k, y in enumerate(cols):
-        f = PchipInterpolator(h, y)
-        arr[:, 2 * k] = f(grid)
-        arr[:, 2 * k + 1] = f(grid, 1)
+        arr[:, 2 * k], arr[:, 2 * k + 1] = pchip(h, y, grid)
     slopes = [_slope(h, cols[0], True), _slope(h, cols[1], True),
               _slope(h, cols[0], False), _slope(h, cols[1], False)]
     atmp = np.array([h[0], dh, float(n), *slopes])

@@ -144,3 +144,24 @@ def test_heating_grid_from_a_database_by_duck_typing():
         heating.from_database(object(), 0.0)
     with pytest.raises(ValueError, match="shape"):
         heating.HeatingGrid(np.log([1e-5, 1e-3]), np.log([1e3, 2e3]), np.zeros((3, 2)))
+
+
+def test_pchip_is_scipys_to_the_bit():
+    """The kernel's atmosphere grid comes from aeroshell's own PCHIP (no scipy.interpolate
+    import when a case is flown): values and derivatives equal scipy's PchipInterpolator
+    exactly, on the Pathfinder table and on random tables with flat runs and sign changes."""
+    from scipy.interpolate import PchipInterpolator
+
+    pf = atmosphere.pathfinder()
+    tables = [(pf.altitude, np.log(pf.density)), (pf.altitude, pf.temperature)]
+    rng = np.random.default_rng(7)
+    for _ in range(40):
+        x = np.unique(rng.random(int(rng.integers(2, 50))) * 1e5)
+        y = rng.normal(size=x.size)
+        y[rng.random(y.size) < 0.25] = 0.0
+        tables.append((x, np.repeat(y[::2], 2)[: x.size] if x.size > 3 else y))
+    for x, y in tables:
+        xi = np.concatenate([x, np.linspace(x[0], x[-1], 997)])
+        v, d = atmosphere.pchip(x, y, xi)
+        f = PchipInterpolator(x, y)
+        assert np.array_equal(v, f(xi)) and np.array_equal(d, f(xi, 1))
