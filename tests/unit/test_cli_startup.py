@@ -79,3 +79,32 @@ print(json.dumps([rc, sorted(m for m in sys.modules)]), file=sys.stderr)
     assert "geometry.mesh" in loaded  # it did the work
     viewer = sorted(m for m in loaded if m.split(".")[0] in ("viewer", "meshcat"))
     assert viewer == []
+
+
+_RUN = r"""
+import contextlib, io, json, sys
+from aeroshell import cli
+with contextlib.redirect_stdout(io.StringIO()):
+    rc = cli.main(sys.argv[1:])
+print(json.dumps([rc, sorted(m for m in sys.modules)]), file=sys.stderr)
+"""
+
+#: What a command that does not build, load, draw or show a mesh must not import (trimesh
+#: and its scipy.spatial, shapely, rtree and networkx; the plotting and viewer libraries).
+MESHLESS = ("trimesh", "shapely", "rtree", "networkx", "matplotlib", "meshcat", "viewer",
+            "scipy.interpolate")
+
+
+@pytest.mark.parametrize("argv", [["fly", "pathfinder"], ["fly", "msl"],
+                                  ["size", "msl", "--population", "4", "--generations", "1"]])
+def test_flying_and_sizing_import_no_mesh_library(argv):
+    env = dict(os.environ)
+    env["PYTHONPATH"] = ROOT + os.pathsep + env.get("PYTHONPATH", "")
+    r = subprocess.run([sys.executable, "-c", _RUN, *argv], capture_output=True, text=True,
+                       env=env, cwd=ROOT, timeout=600)
+    rc, loaded = json.loads(r.stderr.strip().splitlines()[-1])
+    assert rc == 0, r.stderr[-2000:]
+    heavy = sorted(m for m in loaded if m.split(".")[0] in MESHLESS or m in MESHLESS)
+    assert heavy == [], f"aeroshell {' '.join(argv)} imported {heavy}"
+    if argv[0] == "fly":  # pymoo's duplicate elimination needs scipy.spatial; flying does not
+        assert "scipy.spatial" not in loaded
