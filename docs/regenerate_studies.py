@@ -54,9 +54,9 @@ MANIFEST = "manifest.json"
 #: (so two studies' Figure 8 do not overwrite each other).
 STUDIES = [
     {"name": "paper-trades", "figure_prefix": ""},
-    {"name": "ellipsled-scaling", "figure_prefix": ""},
-    {"name": "sensitivity", "figure_prefix": ""},
-    {"name": "fpa-dispersion", "figure_prefix": ""},
+    {"name": "ellipsled-scaling", "figure_prefix": "ellipsled-scaling_"},
+    {"name": "sensitivity", "figure_prefix": "sensitivity_"},
+    {"name": "fpa-dispersion", "figure_prefix": "fpa-dispersion_"},
     {"name": "monte-carlo", "figure_prefix": ""},
     # packaging: numbers only (the statements' Table 2 and IV.C rows), no figures
     {"name": "table2-packaging", "figure_prefix": None},
@@ -372,6 +372,45 @@ def run_study(name: str, quick: bool, runs: Path, results: Path, workers: int,
                 datetime.UTC).isoformat(timespec="seconds"), "figures": figures}
 
 
+def render_figures(results: Path, only=None) -> list[str]:
+    """Draw every study's figures again from its stored CSV (``results/NAME.csv``) with the
+    shipped plotting code (what ``aeroshell report`` draws: :func:`studies.figures.all_figures`
+    for a ``size`` study, :func:`studies.dispersions.png` for a ``dispersion`` one), into the
+    files named by each study's figure prefix; the manifest's figure lists follow (a figure
+    no study draws any more is removed). Returns the files written. For a change of the
+    figures alone: the numbers do not change, so no study needs to run."""
+    import pandas as pd
+
+    from studies import dispersions, figures, study
+    from studies.report import plot_filename
+
+    manifest = json.loads((results / MANIFEST).read_text())
+    written = []
+    for s in STUDIES:
+        name, prefix = s["name"], s["figure_prefix"]
+        if prefix is None or (only and name not in only) or name not in manifest["studies"]:
+            continue
+        frame = pd.read_csv(results / f"{name}.csv")
+        kind = study.load(s.get("study", name)).evaluate
+        plots = (figures.all_figures(frame) if kind == "size" else
+                 [("dispersion", dispersions.png(frame))] if kind == "dispersion" else [])
+        taken: set[str] = set()
+        names = [f"{prefix}{plot_filename(n, taken)}" for n, _ in plots]
+        for fname, (_, png) in zip(names, plots, strict=True):
+            (results / fname).write_bytes(png)
+            written.append(fname)
+        entry = manifest["studies"][name]
+        if entry.get("figures") != names:  # the figures a study has follow the code
+            entry["figures"] = names
+        entry["figures_drawn_at"] = commit()["commit"]
+    listed = {f for e in manifest["studies"].values() for f in e.get("figures", [])}
+    for old in sorted(results.glob("*.png")):  # a figure no study draws any more
+        if old.name not in listed:
+            old.unlink()
+    (results / MANIFEST).write_text(json.dumps(manifest, indent=2) + "\n")
+    return written
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -385,6 +424,9 @@ def main(argv=None) -> int:
                     help="delete each study's store first (no resuming: every case from this "
                          "code; what the published results need)")
     ap.add_argument("--docs-only", action="store_true", help="no running: the blocks only")
+    ap.add_argument("--figures", action="store_true",
+                    help="no running: draw every study's figures again from its stored CSV "
+                         "(after a change of the plotting code), then the blocks")
     ap.add_argument("--check", action="store_true",
                     help="write nothing; exit 1 if a generated block is out of date")
     ap.add_argument("--quick", action="store_true", help="the studies' [quick] variants")
@@ -407,7 +449,10 @@ def main(argv=None) -> int:
         ap.error("--quick must not write docs/studies_results: give --results DIR")
     docs_root = a.docs_root if a.docs_root is not None else (ROOT if default_results else None)
 
-    if not (a.docs_only or a.check):
+    if a.figures and not a.check:
+        done = render_figures(a.results, a.only)
+        print(f"drew {len(done)} figures again from the stored CSVs into {a.results}")
+    if not (a.docs_only or a.check or a.figures):
         mpath = a.results / MANIFEST
         manifest = json.loads(mpath.read_text()) if mpath.is_file() else {"studies": {}}
         for s in STUDIES:

@@ -61,8 +61,15 @@ def fig8(frame):
 
 def fig10_13(frame):
     f = hl._trades(frame)
-    if f is None:
-        return []
+    if f is None or not any(((f["vehicle"] == veh) & (f["entry_velocity_kms"] == v)).any()
+                            for veh, v in _STYLE):
+        return []  # not a study of these shapes and speeds: no four empty panels
+    return [("fig10_13_payload_by_decelerator", _png(fig10_13_figure(f)))]
+
+
+def fig10_13_figure(f):
+    """Figures 10-13 as one matplotlib Figure of four panels (a panel whose shape and entry
+    speed the study lacks says so)."""
     from geometry.plotting import subplots
 
     fig, axes = subplots(2, 2, figsize=(10, 7), dpi=110, sharex=True)
@@ -79,9 +86,12 @@ def fig10_13(frame):
         ax.grid(alpha=0.3)
         if len(g):
             ax.legend(fontsize=7)
+        else:  # a study of fewer shapes or speeds (a --quick one): say so, not a blank panel
+            ax.text(0.5, 0.5, "not in this study\n(no case of this shape and entry speed)",
+                    ha="center", va="center", transform=ax.transAxes, fontsize=9, color="0.4")
     for ax in axes[1]:
         ax.set_xlabel("entry mass (t)")
-    return [("fig10_13_payload_by_decelerator", _png(fig))]
+    return fig
 
 
 def breakdown(frame):
@@ -101,6 +111,12 @@ def breakdown(frame):
 
 
 def _bars(labels, fractions, keys, title):
+    return _png(bars_figure(labels, fractions, keys, title))
+
+
+def bars_figure(labels, fractions, keys, title):
+    """Stacked horizontal bars of mass fractions, one per label, as a matplotlib Figure; the
+    legend sits above the axes (it covers no bar)."""
     import numpy as np
 
     from geometry.plotting import subplots
@@ -114,10 +130,12 @@ def _bars(labels, fractions, keys, title):
     ax.set_xlabel("fraction of the entry mass")
     ax.set_xlim(0, max(1.0, float(left.max())))
     ax.invert_yaxis()
-    ax.legend(fontsize=7, ncol=3, loc="lower right")
-    ax.set_title(title, fontsize=10)
+    # the legend above the bars, outside the axes: it covers none of them
+    ax.legend(fontsize=7, ncol=min(len(keys), 6), loc="lower left", bbox_to_anchor=(0.0, 1.0),
+              frameon=False)
+    ax.set_title(title, fontsize=10, pad=22)
     ax.tick_params(axis="y", labelsize=7)
-    return _png(fig)
+    return fig
 
 
 def scaling(frame):

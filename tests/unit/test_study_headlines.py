@@ -59,3 +59,27 @@ def test_a_sensitivity_frame_draws_figure_16_and_no_fpa_figure():
     # nor is it the FPA dispersion headline
     t = {r["key"]: r for r in hl.table(pd.DataFrame(rows))}
     assert t["fpa"]["aeroshell"] is None
+
+
+def test_a_quick_study_says_which_panels_it_lacks():
+    """A --quick study (one shape, one speed) draws Figure 10 and says, in the three other
+    panels, that the study has no case of that shape and speed (no silent blank panel)."""
+    f = _frame()
+    quick = hl._trades(f[(f["vehicle"] == hl.BLUNT) & (f["entry_velocity_kms"] == 4.0)])
+    fig = figures.fig10_13_figure(quick)
+    notes = ["not in this study" in " ".join(t.get_text() for t in ax.texts) for ax in fig.axes]
+    lines = [len(ax.lines) for ax in fig.axes]
+    assert notes == [False, True, True, True] and lines[0] == 3 and lines[1:] == [0, 0, 0]
+
+
+def test_the_breakdown_legend_covers_no_bar():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    labels = [f"case {i}" for i in range(6)]
+    fr = [[0.2, 0.15, 0.1, 0.05, 0.2, 0.3]] * 6
+    fig = figures.bars_figure(labels, fr, figures._ROWS, "breakdown")
+    FigureCanvasAgg(fig).draw()
+    ax = fig.axes[0]
+    legend = ax.get_legend().get_window_extent()
+    axes_box = ax.get_window_extent()
+    assert legend.y0 >= axes_box.y1 - 1.0  # above the axes, where no bar is drawn
