@@ -208,8 +208,9 @@ def static_page(commands: list[Command], *, title: str = "aeroshell", overlay_ht
 
 
 def _escape(text: str) -> str:
-    return (str(text).replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
-            .replace('"', "&quot;"))
+    import html
+
+    return html.escape(str(text), quote=True)
 
 
 _STYLE = """<style>

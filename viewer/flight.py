@@ -280,7 +280,8 @@ def hud_html(playback: FlightPlayback) -> str:
 
     data = json.dumps({"clock": [round(float(c), 6) for c in playback.clock()],
                        "text": list(playback.text)}, ensure_ascii=False)
-    data = data.replace("</", "<\\/")
+    # no markup can end the script or open a comment inside it: <, > and & as JSON escapes
+    data = data.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
     first = html.escape(playback.text[0])
     return (
         '<div id="aeroshell-flight" style="position:absolute;left:10px;bottom:10px;'

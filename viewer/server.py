@@ -13,15 +13,38 @@ broken (the server process is left running) and its ``wait()`` blocks. Here the 
 binds 127.0.0.1, the process is ended by its id (terminate, then kill after a grace period),
 and the server also exits by itself when its parent process goes away, so no orphan remains
 even if the parent is killed.
+
+The command channel (what changes the scene and the page overlay) is reachable by the owning
+process only:
+
+- it is a ZMQ ``ipc://`` (Unix domain) socket inside a fresh temporary folder of mode 0700
+  (``tempfile.mkdtemp``), not a loopback TCP port that every local user can connect to; where
+  ``ipc://`` is not available (or the path is too long for a Unix socket) it falls back to
+  ``tcp://127.0.0.1:*``, said in :attr:`LiveServer.transport`;
+- every request carries a per-session secret (32 random bytes, ``secrets.token_bytes``) that
+  the parent hands the server on its stdin (never on the command line, which other users can
+  read in ``/proc``); a request without it is answered ``error: not authorised`` and changes
+  nothing (compared with ``hmac.compare_digest``);
+- only the scene commands (``set_object``, ``set_transform``, ``set_property``,
+  ``set_animation``, ``delete``) and the overlay are accepted; meshcat's ``get_scene``,
+  ``wait``, ``url`` and ``capture_image`` are refused, and messages a websocket client sends
+  are ignored (meshcat would answer them on the command socket).
+
+The web page stays readable by any local process (it is a loopback page, read-only); the
+overlay text aeroshell puts in it is escaped where it is built (:mod:`viewer.drawing`,
+:mod:`viewer.flight`).
 """
 
 from __future__ import annotations
 
 import contextlib
 import os
+import secrets
 import selectors
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 from geometry import validate
@@ -34,6 +57,13 @@ DEFAULT_PORT = 7000
 PORT_ATTEMPTS = 20
 #: The only address the live server listens on.
 LOOPBACK = "127.0.0.1"
+#: Longest path of a Unix domain socket (``sun_path`` is 108 bytes on Linux, 104 on macOS).
+IPC_PATH_MAX = 100
+#: Commands the server accepts from its owner (meshcat's scene commands and the overlay).
+SCENE_COMMANDS = ("set_object", "set_transform", "set_property", "set_animation", "delete")
+OVERLAY_COMMAND = "aeroshell_overlay"
+#: Reply to a request without the session secret.
+NOT_AUTHORISED = b"error: not authorised"
 
 
 class PortInUseError(ValueError):
@@ -62,16 +92,24 @@ class LiveServer:
         root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
         env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
         env["PYTHONWARNINGS"] = "ignore"
+        self._secret = secrets.token_bytes(32)
+        #: 0700 folder of the command socket (removed by :meth:`stop`).
+        self.socket_dir = tempfile.mkdtemp(prefix="aeroshell-viewer-")
+        self._socket = None
         self.process = subprocess.Popen(
             [sys.executable, "-u", "-m", "viewer.server", "--port", str(self.requested_port),
-             "--attempts", str(attempts), "--parent", str(os.getpid())],
-            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, stdin=subprocess.DEVNULL,
+             "--attempts", str(attempts), "--parent", str(os.getpid()),
+             "--socket-dir", self.socket_dir],
+            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, stdin=subprocess.PIPE,
             env=env, start_new_session=True,
         )
         self.pid = self.process.pid
-        self._socket = None
         try:
+            with contextlib.suppress(BrokenPipeError):
+                self.process.stdin.write(self._secret.hex().encode("ascii") + b"\n")
+                self.process.stdin.close()
             info = self._read_startup(timeout)
+            #: Address of the command channel (``ipc://...`` or, as a fallback, loopback TCP).
             self.zmq_url = info["zmq_url"]
             self.web_url = info["web_url"]
             self.port = int(info["port"])
@@ -79,6 +117,11 @@ class LiveServer:
         except BaseException:
             self.stop()
             raise
+
+    @property
+    def transport(self) -> str:
+        """``"ipc"`` (a Unix socket in a 0700 folder) or ``"tcp"`` (loopback fallback)."""
+        return self.zmq_url.split("://", 1)[0]
 
     @property
     def note(self) -> str:
@@ -136,16 +179,22 @@ class LiveServer:
         from viewer import _meshcat as mc
 
         for cmd in commands:
-            self._socket.send_multipart(
-                [cmd["type"].encode("utf-8"), cmd["path"].encode("utf-8"), mc.pack(cmd)])
-            reply = self._socket.recv()
-            if reply != b"ok":
-                raise RuntimeError(f"viewer server refused a command: {reply[:80]!r}")
+            self._request(cmd["type"], cmd["path"], mc.pack(cmd))
 
     def set_overlay(self, html: str) -> None:
-        """HTML shown over the live page (condition, coefficients, Cp range)."""
-        self._socket.send_multipart([b"aeroshell_overlay", b"", html.encode("utf-8")])
-        self._socket.recv()
+        """HTML shown over the live page (condition, coefficients, Cp range).
+
+        ``html`` is put in the page as it is: any text in it must already be escaped (the
+        overlays of :mod:`viewer.drawing` and :mod:`viewer.flight` are).
+        """
+        self._request(OVERLAY_COMMAND, "", html.encode("utf-8"))
+
+    def _request(self, kind: str, path: str, data: bytes) -> None:
+        self._socket.send_multipart(
+            [self._secret, kind.encode("utf-8"), path.encode("utf-8"), data])
+        reply = self._socket.recv()
+        if reply != b"ok":
+            raise RuntimeError(f"viewer server refused a command: {reply[:80]!r}")
 
     def alive(self) -> bool:
         """True while the server process runs."""
@@ -177,9 +226,11 @@ class LiveServer:
                     proc.kill()
                 with contextlib.suppress(subprocess.TimeoutExpired):
                     proc.wait(timeout=grace)
-        if proc.stdout is not None:
-            with contextlib.suppress(Exception):
-                proc.stdout.close()
+        for stream in (proc.stdout, proc.stdin):
+            if stream is not None:
+                with contextlib.suppress(Exception):
+                    stream.close()
+        shutil.rmtree(self.socket_dir, ignore_errors=True)
 
     def __enter__(self) -> LiveServer:
         return self
@@ -191,7 +242,9 @@ class LiveServer:
 # --------------------------------------------------------------------------- server process
 
 
-def _serve(port: int, attempts: int, parent: int) -> int:  # pragma: no cover - child process
+def _serve(port: int, attempts: int, parent: int, socket_dir: str | None = None,
+           secret: bytes = b"") -> int:  # pragma: no cover - child process
+    import hmac
     import signal
     import warnings
 
@@ -228,6 +281,12 @@ def _serve(port: int, attempts: int, parent: int) -> int:  # pragma: no cover - 
         def check_origin(self, origin):  # only pages served by this server
             return _origin_allowed(origin, self.application.bound_port)
 
+        def on_message(self, message):
+            # meshcat forwards a client's message (a captured image) onto the command socket,
+            # as if it were the reply to a request: any websocket client could answer the
+            # owner's request or break the socket's state. Nothing here asks for images.
+            return
+
     class PageHandler(tornado.web.RequestHandler):
         """The meshcat page, with the aeroshell overlay injected."""
 
@@ -255,16 +314,36 @@ def _serve(port: int, attempts: int, parent: int) -> int:  # pragma: no cover - 
             ])
 
         def handle_zmq(self, frames):
-            if frames[0] == b"aeroshell_overlay":
-                self.aeroshell_overlay = frames[2].decode("utf-8") if len(frames) > 2 else ""
-                self.zmq_socket.send(b"ok")
+            if len(frames) != 4 or not hmac.compare_digest(frames[0], secret):
+                self.zmq_socket.send(NOT_AUTHORISED)
                 return
-            super().handle_zmq(frames)
+            kind = frames[1].decode("utf-8", "replace")
+            if kind == OVERLAY_COMMAND:
+                try:
+                    self.aeroshell_overlay = frames[3].decode("utf-8")
+                except UnicodeDecodeError:
+                    self.zmq_socket.send(b"error: the overlay is not UTF-8")
+                    return
+                self.zmq_socket.send(b"ok")
+            elif kind in SCENE_COMMANDS:
+                super().handle_zmq(frames[1:])
+            else:
+                self.zmq_socket.send(b"error: unrecognised command")
+
+        def setup_zmq(self, url):
+            out = super().setup_zmq(url)
+            opened.append(out[0])
+            return out
 
     import socket
 
     import zmq
 
+    if len(secret) < 16:
+        print("error=the viewer server needs its session secret on stdin", flush=True)
+        return 3
+    ipc = _ipc_endpoint(socket_dir)
+    opened: list = []
     bridge = None
     for p in range(port, min(port + attempts, 65536)):
         probe = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
@@ -275,11 +354,21 @@ def _serve(port: int, attempts: int, parent: int) -> int:  # pragma: no cover - 
             continue
         finally:
             probe.close()
-        try:
-            bridge = Bridge(zmq_url=f"tcp://{LOOPBACK}:*", host=LOOPBACK, port=p)
+        for url in ([ipc] if ipc else []) + [f"tcp://{LOOPBACK}:*"]:
+            try:
+                bridge = Bridge(zmq_url=url, host=LOOPBACK, port=p)
+                break
+            except zmq.ZMQError:
+                # no ipc transport here: fall back to loopback TCP (the secret still guards it)
+                while opened:
+                    opened.pop().close(linger=0)
+                continue
+            except OSError:  # the web port was taken meanwhile: next port
+                while opened:
+                    opened.pop().close(linger=0)
+                break
+        if bridge is not None:
             break
-        except OSError:
-            continue
     if bridge is None:
         last = min(port + attempts, 65536) - 1
         span = f"{port}" if last == port else f"{port}-{last}"
@@ -294,6 +383,8 @@ def _serve(port: int, attempts: int, parent: int) -> int:  # pragma: no cover - 
 
     def end():  # at once: no interpreter teardown (zmq/tornado can linger on exit)
         sys.stdout.flush()
+        if socket_dir:
+            shutil.rmtree(socket_dir, ignore_errors=True)
         os._exit(0)
 
     for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
@@ -307,6 +398,28 @@ def _serve(port: int, attempts: int, parent: int) -> int:  # pragma: no cover - 
     loop.start()
     end()
     return 0
+
+
+def _ipc_endpoint(socket_dir: str | None) -> str | None:
+    """``ipc://`` address of the command socket in ``socket_dir`` (a folder only its owner can
+    enter), or None when there is no such folder, no ipc transport or the path is too long."""
+    import stat
+
+    import zmq
+
+    if not socket_dir or not zmq.has("ipc"):
+        return None
+    try:
+        st = os.lstat(socket_dir)
+    except OSError:
+        return None
+    if (not stat.S_ISDIR(st.st_mode) or stat.S_IMODE(st.st_mode) & 0o077
+            or st.st_uid != os.getuid()):
+        return None  # not a private folder of ours: no socket in it
+    path = os.path.join(socket_dir, "commands")
+    if len(path.encode("utf-8")) > IPC_PATH_MAX:
+        return None
+    return f"ipc://{path}"
 
 
 def _host_allowed(host: str | None, port: int | None) -> bool:
@@ -339,8 +452,15 @@ def main(argv: list[str] | None = None) -> int:  # pragma: no cover - child proc
     ap.add_argument("--port", type=int, default=DEFAULT_PORT)
     ap.add_argument("--attempts", type=int, default=PORT_ATTEMPTS)
     ap.add_argument("--parent", type=int, default=os.getppid())
+    ap.add_argument("--socket-dir", default=None,
+                    help="private (0700) folder of the ipc command socket")
     a = ap.parse_args(argv)
-    return _serve(a.port, max(1, a.attempts), a.parent)
+    line = sys.stdin.buffer.readline().strip()  # the session secret, hex
+    try:
+        secret = bytes.fromhex(line.decode("ascii"))
+    except (UnicodeDecodeError, ValueError):
+        secret = b""
+    return _serve(a.port, max(1, a.attempts), a.parent, a.socket_dir, secret)
 
 
 if __name__ == "__main__":  # pragma: no cover
