@@ -27,11 +27,29 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 
 #: The edge-state models of aero.heating (kept here so that --help does not import numba).
 EDGE_MODELS = ("newtonian", "sonic-corner")
 REGIMES = ("laminar", "turbulent", "auto")
+
+#: Physical ranges of the heating condition and model options, checked before any work.
+#: Densities: six decades below the continuum limit (aero.heating.RHO_CONTINUUM, 1e-6 kg/m^3,
+#: where a note already says the relations overpredict) up to the flight-condition maximum;
+#: below that the products of the boundary-layer relations underflow (1e-300 gave NaN).
+HEAT_DENSITY_RANGE = (1e-12, 100.0)  # kg/m^3
+#: Speeds: 1 m/s (the models' hypersonic range starts at aero.heating.V_MIN_VALID, a note
+#: below it) up to the flight-condition maximum; 1e-300 m/s divided by zero.
+HEAT_VELOCITY_RANGE = (1.0, 20000.0)  # m/s
+#: Effective nose radius: a 1 mm leading edge to a 1 km body (Sutton-Graves goes as
+#: 1/sqrt(R_n): 1e-300 m gave 2.4e155 W/m^2).
+NOSE_RADIUS_RANGE = (1e-3, 1e3)  # m
+#: Momentum-thickness Reynolds number of transition: the values in use lie between about 100
+#: and 1000 (the default 200); one decade either side is accepted.
+RE_THETA_RANGE = (10.0, 1e4)
+#: Largest heat flux reported as a result (W/m^2): about 30 times the highest any entry probe
+#: has met (Galileo at Jupiter, of order 3e8 W/m^2 = 30 kW/cm^2). Above it the condition is
+#: outside what the relations describe and the result is an error, not a number.
+HEAT_FLUX_MAX = 1e10
 
 
 def add_parser(subparsers) -> None:
@@ -74,16 +92,16 @@ def add_parser(subparsers) -> None:
     p.set_defaults(run=run)
 
 
-def _range(text: str, name: str, high: float, unit: str) -> tuple[float, float]:
+def _range(text: str, name: str, low: float, high: float, unit: str) -> tuple[float, float]:
     from aeroshell.commands import _args
 
     parts = str(text).split(":")
     if len(parts) != 2:
         raise ValueError(f"{name} must be LOW:HIGH (two numbers, {unit}), got {text!r}")
     lo, hi = (_args.one_float(x, name, unit) for x in parts)
-    if not (0.0 < lo < hi <= high):
-        raise ValueError(f"{name} must be LOW:HIGH with 0 < LOW < HIGH <= {high:g} {unit}, "
-                         f"got {text!r}")
+    if not (low <= lo < hi <= high):
+        raise ValueError(f"{name} must be LOW:HIGH with {low:g} <= LOW < HIGH <= {high:g} "
+                         f"{unit}, got {text!r}")
     return lo, hi
 
 
@@ -95,12 +113,56 @@ def options_from(args):
 
     validate.choice("--regime", args.regime, REGIMES)
     validate.choice("--edge", args.edge, EDGE_MODELS)
+    if args.nose_radius is not None:
+        validate.in_range("--nose-radius", args.nose_radius, *NOSE_RADIUS_RANGE, "m")
+    validate.in_range("--re-theta", args.re_theta, *RE_THETA_RANGE)
+    if args.gamma_eff is not None:
+        validate.in_range("--gamma-eff", args.gamma_eff, 1.0, 5.0 / 3.0, low_open=True)
+    validate.in_range("--temperature", args.temperature, 50.0, 1000.0, "K")
+    validate.in_range("--wall-temperature", args.wall_temperature, 100.0, 4000.0, "K")
     return HeatingOptions(
         regime=args.regime, gas=Gas(gamma=validate.number("--gamma", args.gamma)),
         gamma_eff=args.gamma_eff, temperature=args.temperature,
         wall_temperature=args.wall_temperature, hot_wall=bool(args.hot_wall),
         re_theta_transition=args.re_theta,
         nose_radius=args.nose_radius, edge=args.edge)
+
+
+def heat_condition(density, velocity) -> None:
+    """``--density`` (kg/m^3) and ``--velocity`` (m/s), when given, within the physical ranges
+    of the heating relations (:data:`HEAT_DENSITY_RANGE`, :data:`HEAT_VELOCITY_RANGE`)."""
+    from geometry import validate
+
+    if density is not None:
+        validate.in_range("--density", density, *HEAT_DENSITY_RANGE, "kg/m^3")
+    if velocity is not None:
+        validate.in_range("--velocity", velocity, *HEAT_VELOCITY_RANGE, "m/s")
+
+
+def check_result(out: dict) -> None:
+    """A heating result is reported only when it is physical: every heat flux finite, >= 0 and
+    at most :data:`HEAT_FLUX_MAX`, every length finite. Raises ``ValueError`` (one line naming
+    the quantity and the options that set it) otherwise."""
+    fluxes = ("stagnation_heat_flux", "radiative_heat_flux", "peak_heat_flux")
+    for key in fluxes:
+        v = out.get(key)
+        if v is None or not math.isfinite(v) or not 0.0 <= v <= HEAT_FLUX_MAX:
+            raise ValueError(
+                f"the {key.replace('_', ' ')} came out {_num(v)} W/m^2, outside [0, "
+                f"{HEAT_FLUX_MAX:g}] W/m^2: --density, --velocity and --nose-radius give a "
+                "condition outside what the heating relations describe")
+    for key in ("peak_point", "stagnation_point", "nose_radius", "mach",
+                "peak_running_length", "turbulent_area_fraction"):
+        v = out.get(key)
+        vals = v if isinstance(v, list) else [v]
+        if any(x is not None and not math.isfinite(float(x)) for x in vals):
+            raise ValueError(f"the {key.replace('_', ' ')} came out non-finite ({v!r}): "
+                             "--density, --velocity and --nose-radius give a condition outside "
+                             "what the heating relations describe")
+
+
+def _num(v) -> str:
+    return "none" if v is None else f"{float(v):.4g}"
 
 
 def run(args: argparse.Namespace) -> int:
@@ -112,13 +174,14 @@ def run(args: argparse.Namespace) -> int:
     opt = options_from(args)
     validate.in_range("--beta", args.beta, -90.0, 90.0, "deg")
     _args.condition(args.density, args.velocity)
+    heat_condition(args.density, args.velocity)
     alphas = None
     if args.alpha is not None:
         alphas = _args.floats(args.alpha, "--alpha")
         for a in alphas:
             validate.in_range("--alpha", a, -180.0, 180.0, "deg")
-    rho_rng = _range(args.density_range, "--density-range", _args.DENSITY_MAX, "kg/m^3")
-    v_rng = _range(args.velocity_range, "--velocity-range", _args.VELOCITY_MAX, "m/s")
+    rho_rng = _range(args.density_range, "--density-range", *HEAT_DENSITY_RANGE, "kg/m^3")
+    v_rng = _range(args.velocity_range, "--velocity-range", *HEAT_VELOCITY_RANGE, "m/s")
     edge = _args.max_edge(args.max_edge)
     mesh_text = _args.path_text(args.mesh, "MESH")
     outputs = plan_outputs(args, inputs=[mesh_text], files={"--database": args.database},
@@ -138,16 +201,20 @@ def run(args: argparse.Namespace) -> int:
     mesh, vehicle = _args.resolve_mesh(mesh_text, edge)
     alpha = float(alphas[0]) if alphas is not None else _args.alpha_deg_or_trim(
         None, vehicle, f"--alpha is required for {args.mesh!r} (no design trim angle)")
-    res = heating.surface_heating(mesh, rho, v, math.radians(alpha), math.radians(args.beta),
-                                  opt)
-    out = res.summary(mesh)
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:  # said only for a result reported
+        warnings.simplefilter("always")
+        res = heating.surface_heating(mesh, rho, v, math.radians(alpha),
+                                      math.radians(args.beta), opt)
+        out = res.summary(mesh)
+    check_result(out)
+    for w in caught:
+        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
     out["mesh"] = str(args.mesh)
     out["units"] = {"heat_flux": "W/m^2", "length": "m"}
     if args.json:
-        import json
-
-        json.dump(out, sys.stdout, allow_nan=False)
-        sys.stdout.write("\n")
+        _args.print_json(out)  # the whole string is built before anything is printed
         return 0
     p = out["peak_point"]
     print(f"{args.mesh}: rho={rho:g} kg/m^3, V={v:g} m/s (Mach {res.mach:.1f}), "
@@ -179,10 +246,7 @@ def _database(args, opt, alphas, rho_rng, v_rng, edge, outputs) -> int:
                "density": [rho[0], rho[-1], int(rho.size)],
                "velocity": [vel[0], vel[-1], int(vel.size)], "meta": db.meta}
     if args.json:
-        import json
-
-        json.dump(summary, sys.stdout, allow_nan=False, default=float)
-        sys.stdout.write("\n")
+        _args.print_json(summary)
     else:
         print(f"wrote {len(db)} rows to {args.database} ({rho.size} densities x {vel.size} "
               f"speeds x {len(alphas)} angles)")

@@ -203,10 +203,11 @@ def _playback(args) -> float:
 def _heat_options(args) -> None:
     """``--velocity``, ``--density`` and ``--regime`` checked; the first two only with
     ``--heat``."""
-    from aeroshell.commands.heat import EDGE_MODELS, REGIMES
+    from aeroshell.commands.heat import EDGE_MODELS, REGIMES, heat_condition
     from geometry import validate
 
     _args.condition(args.density, args.velocity)
+    heat_condition(args.density, args.velocity)
     validate.choice("--regime", args.regime, REGIMES)
     validate.choice("--edge", args.edge, EDGE_MODELS)
     if not args.heat:

@@ -54,7 +54,7 @@ def test_text_summary_and_regimes(capsys):
     (["--velocity", "0", "--density", "3e-4"], "velocity"),
     (["--velocity", "5000", "--density", "3e-4", "--regime", "transitional"], "--regime"),
     (["--velocity", "5000"], "--density"),
-    (["--velocity", "5000", "--density", "3e-4", "--gamma-eff", "2"], "gamma_eff"),
+    (["--velocity", "5000", "--density", "3e-4", "--gamma-eff", "2"], "--gamma-eff"),
     (["--velocity", "5000", "--density", "3e-4", "--edge", "prandtl"], "--edge"),
 ])
 def test_bad_input_is_one_line_and_status_2(capsys, argv, words):
