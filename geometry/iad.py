@@ -29,10 +29,17 @@ IAD_ATTACH_ANGLE_DEG = 60.0
 IAD_RIM_ANGLE_DEG = 75.0
 IAD_TORUS_MINOR_RATIO = 0.04
 IAD_SHELL_THICKNESS = 0.02
+#: Longest tension-cone shell accepted, axial length over the deployed diameter (aeroshell's
+#: bound). The shell's length grows without bound as the attachment half-angle goes to zero
+#: (x = integral of cot(psi) dr): at 60/75 deg the 30 m IAD's shell is 0.13 diameters long,
+#: at 1 deg 5.1, at 1e-300 deg 5e298 (an overflow). A "decelerator" longer than it is wide is
+#: a tube trailing the body, not a tension cone; the bound refuses it with its valid range.
+IAD_SHELL_LENGTH_MAX_RATIO = 1.0
 
 __all__ = [
     "IAD_ATTACH_ANGLE_DEG",
     "IAD_RIM_ANGLE_DEG",
+    "IAD_SHELL_LENGTH_MAX_RATIO",
     "IAD_SHELL_THICKNESS",
     "IAD_TORUS_MINOR_RATIO",
     "IADVehicle",
@@ -98,10 +105,50 @@ class TensionCone(_RoundReference):
                 f"got diameter {d:g} m"
             )
         if self.shell_thickness >= 0.5 * self.torus_minor:
+            low = 2.0 * self.shell_thickness / d
             raise ValueError(
-                f"shell_thickness must be < half the torus minor radius "
-                f"({0.5 * self.torus_minor:.4g} m), got {self.shell_thickness:g}"
+                f"torus_minor_ratio must be in ({low:.4g}, 0.2) for diameter {d:g} m (the torus "
+                f"minor radius more than twice the shell thickness {self.shell_thickness:g} m), "
+                f"got {self.torus_minor_ratio:g}"
             )
+        self._check_shell_length()
+
+    def _shell_length(self, attach_angle_deg: float) -> float:
+        """Axial length of the shell (m) at an attachment half-angle (deg); inf when the
+        meridian overflows."""
+        with np.errstate(all="ignore"):
+            m = tc.solve_meridian(self.attach_radius, 0.0, math.radians(attach_angle_deg),
+                                  self.rim_radius, math.radians(self.rim_angle_deg), n=40)
+            length = float(m.x[-1] - m.x[0])
+        return length if math.isfinite(length) else math.inf
+
+    def _check_shell_length(self) -> None:
+        """Refuse a shell longer than ``IAD_SHELL_LENGTH_MAX_RATIO`` deployed diameters,
+        naming the smallest attachment half-angle that keeps it within."""
+        limit = IAD_SHELL_LENGTH_MAX_RATIO * self.diameter
+        length = self._shell_length(self.attach_angle_deg)
+        if length <= limit:
+            return
+        rim = self.rim_angle_deg
+        hi = rim - 1e-6 * rim
+        if self._shell_length(hi) > limit:
+            raise ValueError(
+                f"rim_angle_deg {rim:g} deg is too small for these radii: even a conical shell "
+                f"is longer than {IAD_SHELL_LENGTH_MAX_RATIO:g} deployed diameter "
+                f"({limit:.4g} m); give a larger rim_angle_deg")
+        lo = self.attach_angle_deg
+        for _ in range(60):  # bisection: the length falls as the attachment angle grows
+            mid = 0.5 * (lo + hi)
+            if self._shell_length(mid) > limit:
+                lo = mid
+            else:
+                hi = mid
+        shown = "a length beyond any float" if math.isinf(length) else (
+            f"{length / self.diameter:.3g} deployed diameters")
+        raise ValueError(
+            f"attach_angle_deg must be in [{math.ceil(hi * 100) / 100:g}, {rim:g}) deg for "
+            f"rim_angle_deg {rim:g} and these radii, got {self.attach_angle_deg:g}: the shell "
+            f"would be {shown} long (at most {IAD_SHELL_LENGTH_MAX_RATIO:g})")
 
     def _min_diameter(self) -> float:
         cos_rim = math.cos(math.radians(self.rim_angle_deg))

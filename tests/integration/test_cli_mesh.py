@@ -89,6 +89,11 @@ def test_case_writes_every_vehicle(tmp_path, capsys):
         (["mesh", "case", "nosuchcase"], "unknown case"),
         (["mesh", "import", "/nonexistent/x.stl"], "not found"),
         (["mesh", "sphere-cone", "--faces", "3"], "target_faces"),
+        # a tiny attachment angle: the shell's length overflows; the option and its range named
+        (["mesh", "tension-cone", "--max-edge", "3", "--attach-angle=1e-300"],
+         "--attach-angle: attach_angle_deg must be in [7.48, 75) deg"),
+        (["mesh", "tension-cone", "--max-edge", "3", "--torus-ratio=1e-300"],
+         "--torus-ratio: torus_minor_ratio must be in (0.001333, 0.2)"),
     ],
 )
 def test_bad_input_one_line_exit_2_no_file(tmp_path, capsys, argv, word):
@@ -98,7 +103,7 @@ def test_bad_input_one_line_exit_2_no_file(tmp_path, capsys, argv, word):
     assert code == 2
     assert word in err
     assert len(err.strip().splitlines()) == 1
-    assert "Traceback" not in err
+    assert "Traceback" not in err and "warning" not in err
     assert not out_file.exists() and not (tmp_path / "d").exists()
     assert list(tmp_path.iterdir()) == []
 

@@ -99,6 +99,36 @@ def test_bad_iad_parameters(kwargs, word):
         shapes.IADVehicle(**kwargs)
 
 
+@pytest.mark.parametrize("attach", [1e-300, 1e-10, 1.0, 5.0])
+def test_a_shell_longer_than_its_diameter_is_refused_with_the_valid_attachment_range(attach):
+    """x = integral of cot(psi) dr grows without bound as the attachment angle goes to zero;
+    the smallest angle the error names gives a shell exactly IAD_SHELL_LENGTH_MAX_RATIO
+    deployed diameters long."""
+    import re
+    import warnings
+
+    from geometry.iad import IAD_SHELL_LENGTH_MAX_RATIO
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no overflow warning on the way
+        with pytest.raises(ValueError, match=r"attach_angle_deg must be in \[") as info:
+            shapes.IADVehicle(attach_angle_deg=attach)
+    low = float(re.search(r"in \[([0-9.]+), 75\)", str(info.value)).group(1))
+    ok = shapes.IADVehicle(attach_angle_deg=low).iad  # the bound itself is accepted
+    m = ok.meridian(2000)
+    length = (m.x[-1] - m.x[0]) / ok.diameter
+    assert IAD_SHELL_LENGTH_MAX_RATIO * 0.98 < length <= IAD_SHELL_LENGTH_MAX_RATIO
+    with pytest.raises(ValueError, match="attach_angle_deg"):
+        shapes.IADVehicle(attach_angle_deg=low - 0.05)
+
+
+def test_the_default_iads_are_well_inside_the_shell_length_bound():
+    for d in (20.0, 30.0, 50.0):  # the paper's IAD diameters
+        iad = shapes.IADVehicle(iad_diameter=d).iad
+        m = iad.meridian(400)
+        assert (m.x[-1] - m.x[0]) / d < 0.2
+
+
 def test_iad_no_larger_than_its_body_is_refused():
     with pytest.raises(ValueError, match="diameter"):
         shapes.TensionCone(diameter=10.0, attach_radius=5.0)
