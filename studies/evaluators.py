@@ -18,6 +18,12 @@ from collections.abc import Callable
 _VEHICLE_KEYS = ("label", "alpha_trim_deg", "max_edge")
 
 
+def _number(summary: dict, key: str) -> float:
+    """A number of a flight summary, NaN when absent or None (a peak no step reached)."""
+    v = summary.get(key)
+    return math.nan if v is None else float(v)
+
+
 @functools.lru_cache(maxsize=8)
 def _vehicle_properties(spec_items: tuple, scale: float, max_edge: float | None,
                         model: str) -> dict:
@@ -115,10 +121,10 @@ def summarise(res) -> dict:
     for k, v in res.optimum.x.items():
         out[f"x_{k}"] = float(v)
     summ = res.flight.summary
-    out.update(peak_dynamic_pressure=float(summ.get("peak_dynamic_pressure", math.nan)),
+    out.update(peak_dynamic_pressure=_number(summ, "peak_dynamic_pressure"),
                heat_load=float(led.inputs.get("heat_load_J_per_cm2", math.nan)),
-               peak_heat_rate=float(summ.get("peak_heat_rate", math.nan)) / 1.0e4,
-               peak_deceleration_g=float(summ.get("peak_deceleration_g", math.nan)),
+               peak_heat_rate=_number(summ, "peak_heat_rate") / 1.0e4,
+               peak_deceleration_g=_number(summ, "peak_deceleration_g"),
                q_deploy=float(led.inputs.get("q_deploy", math.nan)),
                reason=str(summ.get("reason", "")))
     opt = res.optimum
@@ -234,8 +240,8 @@ def evaluate_stored_design(settings: dict, design: dict) -> dict:
     return {"payload": payload, "payload_t": payload / 1000.0, "payload_fraction": payload / m0,
             "feasible": bool(met and payload > 0),
             "heat_load": float(led.inputs.get("heat_load_J_per_cm2", math.nan)),
-            "peak_dynamic_pressure": float(summ.get("peak_dynamic_pressure", math.nan)),
-            "peak_heat_rate": float(summ.get("peak_heat_rate", math.nan)) / 1.0e4}
+            "peak_dynamic_pressure": _number(summ, "peak_dynamic_pressure"),
+            "peak_heat_rate": _number(summ, "peak_heat_rate") / 1.0e4}
 
 
 def _violation(res) -> float:

@@ -452,13 +452,28 @@ def fly(config: FlightConfig, history: bool = True, stride: int = 1) -> FlightRe
     return FlightResult(hist, summary, cfg)
 
 
+#: Below this a peak tracker still holds its start value (trajectory.eom: -1e300): no sample.
+_UNREACHED = -1e299
+
+
+def _reached(value) -> float | None:
+    """A peak statistic of a segment, or None when the segment never sampled it (the
+    tracker's start value, or not finite)."""
+    v = float(value)
+    return v if math.isfinite(v) and v > _UNREACHED else None
+
+
 def _summary(cfg, phases, events, touchdown, feasible, reason, deploy_state, dres,
              heat_load_shield) -> dict:
     def peak(i_v, i_t):
-        best = (-1.0, float("nan"))
+        """The largest peak the phases reached, ``(value, time)``; ``(None, None)`` when
+        none was (a flight that failed before its first sample)."""
+        best = (None, None)
         for ph in phases:
-            if ph.seg.stats[i_v] > best[0]:
-                best = (float(ph.seg.stats[i_v]), float(ph.seg.stats[i_t]))
+            v = _reached(ph.seg.stats[i_v])
+            if v is not None and (best[0] is None or v > best[0]):
+                t = _reached(ph.seg.stats[i_t])
+                best = (v, t)
         return best
 
     acc, acc_t = peak(eom.S_ACC, eom.S_ACC_T)
@@ -475,7 +490,8 @@ def _summary(cfg, phases, events, touchdown, feasible, reason, deploy_state, dre
         ledger.append({"phase": ph.name, "t_start": float(s.out[0, eom.C_T]) if len(s.out)
                        else s.t, "t_end": s.t, "mass_start": m0, "mass_end": float(s.y[6]),
                        "heat_load_end": float(s.y[7]), "peak_dynamic_pressure":
-                       float(s.stats[eom.S_QDYN]), "peak_deceleration": float(s.stats[eom.S_ACC]),
+                       _reached(s.stats[eom.S_QDYN]),
+                       "peak_deceleration": _reached(s.stats[eom.S_ACC]),
                        "end_event": s.event})
     if dres is not None:
         if dres.feasible and dres.divert_propellant > 0:
@@ -490,7 +506,7 @@ def _summary(cfg, phases, events, touchdown, feasible, reason, deploy_state, dre
     s = {
         "name": cfg.name,
         "peak_deceleration": acc, "peak_deceleration_time": acc_t,
-        "peak_deceleration_g": acc / G0,
+        "peak_deceleration_g": None if acc is None else acc / G0,
         "peak_heat_rate": qh, "peak_heat_rate_time": qh_t,
         "heat_load": float(final.y[7]), "heat_load_heatshield": heat_load_shield,
         "peak_dynamic_pressure": qd, "peak_dynamic_pressure_time": qd_t,

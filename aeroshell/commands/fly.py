@@ -82,14 +82,24 @@ def _format(s: dict, args) -> str:
     def num(x, fmt):
         return "-" if x is None else format(x, fmt)
 
-    lines.append(f"  peak deceleration  {num(s['peak_deceleration'], '.2f')} m/s^2 "
-                 f"({num(s['peak_deceleration_g'], '.2f')} g) at "
-                 f"{num(s['peak_deceleration_time'], '.2f')} s")
-    lines.append(f"  peak heat rate     {num(s['peak_heat_rate'] / 1e4, '.1f')} W/cm^2 at "
-                 f"{num(s['peak_heat_rate_time'], '.1f')} s ({s['heating_model']})")
+    none = "none reached (no step of the flight gave a finite value)"
+    if s["peak_deceleration"] is None:
+        lines.append(f"  peak deceleration  {none}")
+    else:
+        lines.append(f"  peak deceleration  {num(s['peak_deceleration'], '.2f')} m/s^2 "
+                     f"({num(s['peak_deceleration_g'], '.2f')} g) at "
+                     f"{num(s['peak_deceleration_time'], '.2f')} s")
+    if s["peak_heat_rate"] is None:
+        lines.append(f"  peak heat rate     {none}")
+    else:
+        lines.append(f"  peak heat rate     {s['peak_heat_rate'] / 1e4:.1f} W/cm^2 at "
+                     f"{num(s['peak_heat_rate_time'], '.1f')} s ({s['heating_model']})")
     lines.append(f"  heat load          {s['heat_load'] / 1e4:.0f} J/cm^2")
-    lines.append(f"  peak dyn. pressure {s['peak_dynamic_pressure']:.0f} Pa at "
-                 f"{num(s['peak_dynamic_pressure_time'], '.1f')} s")
+    if s["peak_dynamic_pressure"] is None:
+        lines.append(f"  peak dyn. pressure {none}")
+    else:
+        lines.append(f"  peak dyn. pressure {s['peak_dynamic_pressure']:.0f} Pa at "
+                     f"{num(s['peak_dynamic_pressure_time'], '.1f')} s")
     site = s.get("site") or {}
     if site:
         lines.append(f"  ground             {site['elevation_mola'] / 1e3:.3f} km MOLA "
