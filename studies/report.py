@@ -14,6 +14,7 @@ from __future__ import annotations
 import base64
 import html
 import io
+from dataclasses import dataclass
 from pathlib import Path
 
 from studies.store import FILENAME, Store
@@ -156,14 +157,48 @@ def _dispersion_html(summary: dict) -> str:
             f"<th>P(violation)</th></tr>{rows}</table>")
 
 
-def write_report(folder) -> dict:
-    """Write ``results.csv``, ``<result>.png`` and ``report.html`` into a study folder.
+@dataclass(frozen=True)
+class ReportFiles:
+    """A study's report, rendered in memory and not yet written.
 
-    Returns ``{"html": path, "csv": path, "plots": [paths], "n_ok": n, "n_failed": n}``.
-    Raises ``ValueError`` if ``folder`` holds no study store.
+    Attributes
+    ----------
+    folder : Path
+        The study folder the files go into.
+    files : dict of str to bytes
+        File name (one component, inside ``folder``) to its content, in writing order:
+        ``results.csv``, the plots (``<result>.png``), ``report.html``.
+    plots : list of str
+        The plot file names (keys of ``files``).
+    n_ok, n_failed : int
+        Cases recorded as ok and as failed.
     """
-    from geometry.files import atomic_path
 
+    folder: Path
+    files: dict
+    plots: list
+    n_ok: int
+    n_failed: int
+
+    def summary(self) -> dict:
+        """``{"html": path, "csv": path, "plots": [paths], "n_ok": n, "n_failed": n}``."""
+        return {"csv": self.folder / CSV_NAME, "html": self.folder / HTML_NAME,
+                "plots": [self.folder / n for n in self.plots], "n_ok": self.n_ok,
+                "n_failed": self.n_failed}
+
+
+#: File names of the results table and the page inside the study folder.
+CSV_NAME = "results.csv"
+HTML_NAME = "report.html"
+
+
+def build_report(folder) -> ReportFiles:
+    """Read a study folder's store and render its report (CSV, PNGs, HTML) in memory.
+
+    Nothing is written: :func:`write_report` (or ``aeroshell report``, which writes all the
+    files or none) writes the result. Raises ``ValueError`` if ``folder`` holds no study store
+    and :class:`~studies.store.StoreError` (one line naming the file) for a damaged one.
+    """
     folder = Path(folder)
     if not (folder / FILENAME).is_file():
         raise ValueError(f"{str(folder)!r} is not a study folder (no {FILENAME})")
@@ -187,17 +222,15 @@ def write_report(folder) -> dict:
         extra = _dispersion_html(dispersions.summary(frame))
     else:
         plots = _plots(frame, definition)
-    written = {"csv": folder / "results.csv", "html": folder / "report.html", "plots": []}
-    with atomic_path(written["csv"]) as tmp:
-        frame.to_csv(tmp, index=False)
+    files = {CSV_NAME: frame.to_csv(index=False).encode("utf-8")}
     taken: set[str] = set()
+    names = []
     for name, png in plots:
-        p = folder / plot_filename(name, taken)
-        if p.parent != folder:  # pragma: no cover - plot_filename keeps one component
+        fname = plot_filename(name, taken)
+        if Path(fname).name != fname:  # pragma: no cover - plot_filename keeps one component
             raise ValueError(f"plot {name!r} would be written outside {str(folder)!r}")
-        with atomic_path(p) as tmp:
-            Path(tmp).write_bytes(png)
-        written["plots"].append(p)
+        files[fname] = png
+        names.append(fname)
     n_ok = int((frame["status"] == "ok").sum()) if len(frame) else 0
     n_failed = int((frame["status"] == "failed").sum()) if len(frame) else 0
     imgs = "".join(f'<figure><img alt="{html.escape(n)}" src="data:image/png;base64,'
@@ -209,10 +242,24 @@ def write_report(folder) -> dict:
             f"<p>{html.escape(str(definition.get('description', '')))}</p>"
             f"<p>{n_ok} cases ok, {n_failed} failed (of {len(frame)} recorded).</p>{extra}{imgs}"
             + frame.to_html(index=False, na_rep="", float_format=lambda v: f"{v:.4g}"))
-    with atomic_path(written["html"]) as tmp:
-        Path(tmp).write_text(page, encoding="utf-8")
-    written.update(n_ok=n_ok, n_failed=n_failed)
-    return written
+    files[HTML_NAME] = page.encode("utf-8")
+    return ReportFiles(folder=folder, files=files, plots=names, n_ok=n_ok, n_failed=n_failed)
+
+
+def write_report(folder) -> dict:
+    """Write ``results.csv``, ``<result>.png`` and ``report.html`` into a study folder (each
+    file atomically; ``aeroshell report`` writes them all or none).
+
+    Returns ``{"html": path, "csv": path, "plots": [paths], "n_ok": n, "n_failed": n}``.
+    Raises ``ValueError`` if ``folder`` holds no study store.
+    """
+    from geometry.files import atomic_path
+
+    rep = build_report(folder)
+    for name, data in rep.files.items():
+        with atomic_path(rep.folder / name) as tmp:
+            Path(tmp).write_bytes(data)
+    return rep.summary()
 
 
 def headlines_of(folders) -> list[dict]:

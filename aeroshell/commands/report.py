@@ -16,8 +16,6 @@ def add_parser(subparsers) -> None:
 
 
 def run(args) -> int:
-    import os
-    import re
     from pathlib import Path
 
     from aeroshell.commands import _args
@@ -31,21 +29,23 @@ def run(args) -> int:
     if not is_dir:
         raise ValueError(f"DIR {str(folder)!r} is not a folder (give a study folder written "
                          "by aeroshell study)")
-    from aeroshell.commands._outputs import _check_folder_writable
+    from aeroshell.commands._outputs import _check_folder_writable, plan_outputs
 
     # the folder is written into: writable, space left (one line before anything is read)
     _check_folder_writable("DIR", folder, folder)
     from studies import report
+    from studies.store import FILENAME
 
-    try:
-        out = report.write_report(folder)
-    except OSError as exc:  # a full disk or a permission while writing: name the folder
-        base = os.path.basename(str(exc.filename or ""))
-        m = re.fullmatch(r"\.(.+)\.[a-z0-9_]{8}(\.[^.]*)?", base)  # atomic_path's temporary
-        what = m.group(1) if m else base
-        where = str(folder / what) if what else str(folder)
-        raise ValueError(f"cannot write the report in {where}: "
-                         f"{exc.strerror or exc}") from None
+    # everything is read and rendered first (a damaged store is one StoreError line naming
+    # the file), then every file is written to a temporary and all are renamed together:
+    # a full disk or a permission leaves every file of an earlier report as it was
+    rep = report.build_report(folder)
+    outputs = plan_outputs(None, inputs=[folder / FILENAME],
+                           files={name: folder / name for name in rep.files})
+    with outputs.commit():
+        for name, data in rep.files.items():
+            outputs[name].write_bytes(data)
+    out = rep.summary()
     if args.json:
         _args.print_json({k: (str(v) if not isinstance(v, (list, int)) else
                               [str(x) for x in v] if isinstance(v, list) else v)
