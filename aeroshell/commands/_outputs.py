@@ -133,6 +133,18 @@ class Outputs:
             return None
         return self[option]
 
+    def write_bytes(self, option: str, data: bytes) -> None:
+        """Write ``data`` to the temporary file of ``option``. An OSError that names no file
+        (a full disk met by ``write`` or by the flush at close) is given the temporary's
+        name, so that the one-line message names the target."""
+        tmp = self[option]
+        try:
+            tmp.write_bytes(data)
+        except OSError as exc:
+            if exc.filename is None:
+                raise OSError(exc.errno, exc.strerror or str(exc), str(tmp)) from None
+            raise
+
     def folder(self, option: str) -> Path:
         """The temporary staging folder of a folder output."""
         if option not in self.folders:

@@ -46,9 +46,10 @@ NOSE_RADIUS_RANGE = (1e-3, 1e3)  # m
 #: Momentum-thickness Reynolds number of transition: the values in use lie between about 100
 #: and 1000 (the default 200); one decade either side is accepted.
 RE_THETA_RANGE = (10.0, 1e4)
-#: Largest heat flux reported as a result (W/m^2): about 30 times the highest any entry probe
-#: has met (Galileo at Jupiter, of order 3e8 W/m^2 = 30 kW/cm^2). Above it the condition is
-#: outside what the relations describe and the result is an error, not a number.
+#: Largest heat flux reported as a result (W/m^2), 1 MW/cm^2: over 800 times the peak heat-rate
+#: limit the sizing holds designs to (sizing.constraints.PEAK_HEAT_RATE_LIMIT, 1200 W/cm^2).
+#: Above it the condition is outside what the relations describe and the result is an error,
+#: not a number.
 HEAT_FLUX_MAX = 1e10
 
 

@@ -44,7 +44,7 @@ def run(args) -> int:
                            files={name: folder / name for name in rep.files})
     with outputs.commit():
         for name, data in rep.files.items():
-            outputs[name].write_bytes(data)
+            outputs.write_bytes(name, data)
     out = rep.summary()
     if args.json:
         _args.print_json({k: (str(v) if not isinstance(v, (list, int)) else

@@ -86,7 +86,8 @@ def test_check_result_refuses_non_finite_and_negative_fluxes():
             "turbulent_area_fraction": None}
     heat.check_result(good)
     for key, bad in (("peak_heat_flux", float("nan")), ("radiative_heat_flux", -1.0),
-                     ("stagnation_heat_flux", float("inf")), ("peak_point", [0.0, float("nan"), 0])):
+                     ("stagnation_heat_flux", float("inf")),
+                     ("peak_point", [0.0, float("nan"), 0.0])):
         with pytest.raises(ValueError, match=key.replace("_", " ")):
             heat.check_result({**good, key: bad})
 

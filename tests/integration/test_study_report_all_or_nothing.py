@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import errno
 import os
+import re
 import sqlite3
 import textwrap
 from pathlib import Path
@@ -158,7 +159,33 @@ def test_a_nearly_full_file_system_changes_no_file(tmp_path, capsys, monkeypatch
         os.truncate(mnt / "filler", size - page // 2)  # ... then free less than the page
         before = _snapshot(mnt / "run")
         rc, _, err = run(capsys, "report", mnt / "run")
-        one_line_error(rc, err, str(mnt / "run"), "No space left on device")
+        line = one_line_error(rc, err, "No space left on device")
+        # one file named: the one the disk filled at
+        assert re.search(rf"cannot write {re.escape(str(mnt / 'run'))}/"
+                         r"(results\.csv|area\.png|volume\.png|report\.html): No space", line), line
         assert _snapshot(mnt / "run") == before
     finally:
         subprocess.run(["umount", "-l", str(mnt)], capture_output=True)
+
+
+def test_a_write_error_without_a_file_name_names_the_target(tmp_path, monkeypatch):
+    """A full disk met by write() or by the flush at close raises an OSError without a file
+    name; Outputs.write_bytes gives it the temporary's, and the line names the target."""
+    from aeroshell.commands._outputs import OutputError, plan_outputs
+
+    target = tmp_path / "a.csv"
+    target.write_bytes(b"old")
+    outputs = plan_outputs(None, files={"a.csv": target, "b.csv": tmp_path / "b.csv"})
+
+    def full(self, data):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    with pytest.raises(OutputError) as info:
+        with outputs.commit():
+            outputs.write_bytes("b.csv", b"new b")  # written
+            monkeypatch.setattr(Path, "write_bytes", full)
+            outputs.write_bytes("a.csv", b"new a")
+    assert str(info.value) == f"cannot write {target}: No space left on device"
+    monkeypatch.undo()
+    assert target.read_bytes() == b"old" and not (tmp_path / "b.csv").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv"]

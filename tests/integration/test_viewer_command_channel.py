@@ -208,9 +208,9 @@ def test_overlay_text_is_escaped_in_the_live_and_the_static_page(tmp_path):
 
 
 def test_flight_state_text_is_escaped_in_the_heads_up_display():
-    from viewer.flight import FlightPlayback, hud_html
-
     import numpy as np
+
+    from viewer.flight import FlightPlayback, hud_html
 
     text = ("t 0.0 s | entry", f"t 1.0 s | </script>{INJECTED}<!--")
     pb = FlightPlayback(time=np.array([0.0, 1.0]), alpha_deg=np.zeros(2), bank_deg=np.zeros(2),
