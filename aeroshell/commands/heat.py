@@ -140,26 +140,46 @@ def heat_condition(density, velocity) -> None:
         validate.in_range("--velocity", velocity, *HEAT_VELOCITY_RANGE, "m/s")
 
 
-def check_result(out: dict) -> None:
+def check_result(out: dict, options: str = "--density, --velocity and --nose-radius") -> None:
     """A heating result is reported only when it is physical: every heat flux finite, >= 0 and
     at most :data:`HEAT_FLUX_MAX`, every length finite. Raises ``ValueError`` (one line naming
-    the quantity and the options that set it) otherwise."""
+    the quantity and the ``options`` that set it) otherwise."""
     fluxes = ("stagnation_heat_flux", "radiative_heat_flux", "peak_heat_flux")
     for key in fluxes:
         v = out.get(key)
         if v is None or not math.isfinite(v) or not 0.0 <= v <= HEAT_FLUX_MAX:
             raise ValueError(
                 f"the {key.replace('_', ' ')} came out {_num(v)} W/m^2, outside [0, "
-                f"{HEAT_FLUX_MAX:g}] W/m^2: --density, --velocity and --nose-radius give a "
-                "condition outside what the heating relations describe")
+                f"{HEAT_FLUX_MAX:g}] W/m^2: {options} give a condition outside what the "
+                "heating relations describe")
     for key in ("peak_point", "stagnation_point", "nose_radius", "mach",
                 "peak_running_length", "turbulent_area_fraction"):
         v = out.get(key)
         vals = v if isinstance(v, list) else [v]
         if any(x is not None and not math.isfinite(float(x)) for x in vals):
             raise ValueError(f"the {key.replace('_', ' ')} came out non-finite ({v!r}): "
-                             "--density, --velocity and --nose-radius give a condition outside "
-                             "what the heating relations describe")
+                             f"{options} give a condition outside what the heating relations "
+                             "describe")
+
+
+def checked_heating(mesh, rho: float, v: float, alpha_deg: float, beta_deg: float, opt,
+                    options: str = "--density, --velocity and --nose-radius"):
+    """``aero.heating.surface_heating`` and its summary, checked by :func:`check_result`; the
+    model's warnings are shown only for a result that passes (one line for one that does not).
+    Returns ``(result, summary)``."""
+    import warnings
+
+    from aero import heating
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = heating.surface_heating(mesh, rho, v, math.radians(alpha_deg),
+                                      math.radians(beta_deg), opt)
+        out = res.summary(mesh)
+    check_result(out, options)
+    for w in caught:
+        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    return res, out
 
 
 def _num(v) -> str:
@@ -202,16 +222,7 @@ def run(args: argparse.Namespace) -> int:
     mesh, vehicle = _args.resolve_mesh(mesh_text, edge)
     alpha = float(alphas[0]) if alphas is not None else _args.alpha_deg_or_trim(
         None, vehicle, f"--alpha is required for {args.mesh!r} (no design trim angle)")
-    import warnings
-
-    with warnings.catch_warnings(record=True) as caught:  # said only for a result reported
-        warnings.simplefilter("always")
-        res = heating.surface_heating(mesh, rho, v, math.radians(alpha),
-                                      math.radians(args.beta), opt)
-        out = res.summary(mesh)
-    check_result(out)
-    for w in caught:
-        warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    res, out = checked_heating(mesh, rho, v, alpha, args.beta, opt)
     out["mesh"] = str(args.mesh)
     out["units"] = {"heat_flux": "W/m^2", "length": "m"}
     if args.json:

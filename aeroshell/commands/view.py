@@ -30,7 +30,6 @@ Flags
 from __future__ import annotations
 
 import argparse
-import math
 import signal
 import sys
 from pathlib import Path
@@ -229,12 +228,13 @@ def _heat_check(args, gas):
 
 def _heat_view(view, mesh, heat):
     """The view coloured by heat flux (W/cm^2), the peak in its notes."""
-    from aero import heating
+    from aeroshell.commands.heat import checked_heating
     from viewer.views import with_surface_values
 
     rho, v, opt = heat
-    res = heating.surface_heating(mesh, rho, v, math.radians(view.alpha_deg),
-                                  math.radians(view.beta_deg), opt)
+    # finite and physical before it is drawn
+    res, _ = checked_heating(mesh, rho, v, view.alpha_deg, view.beta_deg, opt,
+                             options="--density and --velocity")
     out = with_surface_values(
         view, res.q / 1e4, f"heat flux (W/cm\u00b2), {opt.regime}\n"
                            f"V = {v:g} m/s, \u03c1 = {rho:.3g} kg/m\u00b3")

@@ -97,3 +97,13 @@ def test_view_heat_holds_the_same_condition_ranges(capsys, tmp_path):
                        "--velocity=1e-300", "--density", "3e-4", "--html", tmp_path / "p.html")
     one_line_error(rc, err, "--velocity", "[1, 20000]")
     assert not (tmp_path / "p.html").exists()
+
+
+def test_view_heat_refuses_a_result_above_the_ceiling_before_drawing(capsys, tmp_path):
+    # the radiative term held at its 9 km/s table end, times 100 kg/m^3: far above the ceiling
+    page = tmp_path / "p.html"
+    rc, out, err = run(capsys, "view", "sphere_cone_10m", "--max-edge", "1.5", "--heat",
+                       "--velocity", "20000", "--density", "100", "--html", page)
+    line = one_line_error(rc, err, "W/m^2, outside [0, 1e+10] W/m^2",
+                          "--density and --velocity give")
+    assert "--nose-radius" not in line and not page.exists()
