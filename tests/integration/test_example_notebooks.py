@@ -102,7 +102,8 @@ def test_vehicle_and_aero_database(tmp_path):
     assert pngs == 2  # the CL/CD/LD Figure and the trim-line Figure
     # Newtonian CA at alpha 0 of a 70 deg sphere-cone with Rn/Rb = 0.5, closed form
     th, k = math.radians(70.0), 0.5
-    exact = (k**2 / 2) * (1 - math.sin(th) ** 4) + math.sin(th) ** 2 * (1 - k**2 * math.cos(th) ** 2)
+    exact = ((k**2 / 2) * (1 - math.sin(th) ** 4)
+             + math.sin(th) ** 2 * (1 - k**2 * math.cos(th) ** 2))
     assert exact == pytest.approx(0.8847, abs=1e-4)
     mesh = _number(text, r"CA/Cp_max at alpha 0, Mach inf: mesh ([\d.]+)")
     assert mesh == pytest.approx(exact, rel=5e-3)
