@@ -2,10 +2,10 @@
 grows, so a Jupyter session's backend and its open figures are left alone.
 
 Every plotting function of the project makes its figure with :func:`subplots` and returns the
-:class:`matplotlib.figure.Figure` (a user restyles it, shows it in a notebook with
-``display(fig)``, or saves it); the functions that write files save it with :func:`save`
-(atomically, the format from the suffix) or :func:`png_bytes`. matplotlib is imported here
-only when a figure is made.
+:class:`matplotlib.figure.Figure`: a user restyles it, saves it, or shows it in a notebook with
+``display(fig)`` once the kernel displays Figures as PNG (docs/api.md). The
+functions that write files save it with :func:`save` (atomically, the format from the suffix)
+or :func:`png_bytes`. matplotlib is imported here only when a figure is made.
 """
 
 from __future__ import annotations
