@@ -6,10 +6,9 @@ from __future__ import annotations
 
 import doctest
 import re
+import tempfile
 import warnings
 from pathlib import Path
-
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PAGE = ROOT / "docs" / "api.md"
@@ -28,8 +27,8 @@ def test_page_has_examples_for_every_floor():
         assert f"(`{floor}`)" in text and any(f"from {floor}" in b for b in blocks), floor
 
 
-@pytest.mark.slow
-def test_examples_print_what_the_page_shows():
+def test_examples_print_what_the_page_shows(tmp_path, monkeypatch):
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))  # the page's mkdtemp folders
     parser = doctest.DocTestParser()
     runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     globs: dict = {"__name__": "api_examples"}
