@@ -229,11 +229,18 @@ def build_report(folder) -> ReportFiles:
                    f'{base64.b64encode(b).decode()}"></figure>' for n, b in plots)
     page = (f"<!doctype html><meta charset='utf-8'><title>{html.escape(str(definition['name']))}"
             f"</title><style>body{{font:14px sans-serif;margin:2em}}table{{border-collapse:"
-            f"collapse}}td,th{{border:1px solid #ccc;padding:2px 6px}}</style>"
+            f"collapse}}td,th{{border:1px solid #ccc;padding:2px 6px}}"
+            # the results table scrolls inside the page (dozens of columns ran off it) and
+            # the figures shrink to the page's width
+            f".results{{overflow-x:auto;max-width:100%}}.results table{{font-size:12px;"
+            f"white-space:nowrap}}.results th{{position:sticky;top:0;background:#f4f4f4}}"
+            f"img{{max-width:100%;height:auto}}</style>"
             f"<h1>{html.escape(str(definition['name']))}</h1>"
             f"<p>{html.escape(str(definition.get('description', '')))}</p>"
             f"<p>{n_ok} cases ok, {n_failed} failed (of {len(frame)} recorded).</p>{extra}{imgs}"
-            + frame.to_html(index=False, na_rep="", float_format=lambda v: f"{v:.4g}"))
+            + '<div class="results">'
+            + frame.to_html(index=False, na_rep="", float_format=lambda v: f"{v:.4g}")
+            + "</div>")
     files[HTML_NAME] = page.encode("utf-8")
     return ReportFiles(folder=folder, files=files, plots=names, n_ok=n_ok, n_failed=n_failed)
 

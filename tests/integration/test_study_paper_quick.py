@@ -46,6 +46,10 @@ def test_quick_paper_trades_and_its_report(tmp_path):
     assert "headline results" in page and "37.3 t" in page
     assert (out / "fig08_payload_best.png").is_file() or "no feasible" not in page
     assert (out / "fig10_13_payload_by_decelerator.png").is_file()
+    # the wide results table scrolls inside the page instead of running off it
+    table = page.index("<table", page.index('<div class="results">'))
+    assert page.index("</table>", table) < page.index("</div>", table)
+    assert ".results{overflow-x:auto" in page
     # a rerun on the same folder computes nothing
     again = json.loads(_cli("study", "paper-trades", "--quick", "--executor", "serial", "-o",
                             str(out), "--json", cwd=tmp_path).stdout)
