@@ -2,7 +2,8 @@
 
 A :class:`HeatingDatabase` is a pandas frame (one row per condition, :data:`COLUMNS`) plus a
 ``meta`` dict (mesh hash, options, nose radius, grid, software), written to Parquet with the
-metadata in the schema (key ``aeroshell-heating``) like :class:`aero.table.AeroTable`.
+metadata in the schema (key ``aeroshell-heating``) or to a plain CSV with the metadata in its
+sidecar ``<name>.csv.json`` (:mod:`geometry.files`), like :class:`aero.table.AeroTable`.
 
 The grid is uniform in ``ln rho`` and ``ln V`` so that a trajectory can interpolate
 ``ln q`` bilinearly inside its numba loop (:meth:`HeatingDatabase.flight_grid`); the default
@@ -134,12 +135,14 @@ class HeatingDatabase:
 
     # ---------------------------------------------------------------- files
     def write(self, path) -> Path:
-        """Write ``.parquet`` atomically (metadata in the schema); returns the path."""
+        """Write ``.parquet`` (metadata in the schema) or ``.csv`` (metadata in the sidecar
+        ``<name>.csv.json``) atomically; returns the path."""
         from geometry.files import write_frame
 
         p = Path(path)
-        if p.suffix.lower() != ".parquet":
-            raise ValueError(f"heating database file must end in .parquet, got {p.name!r}")
+        if p.suffix.lower() not in (".parquet", ".csv"):
+            raise ValueError(f"heating database file must end in .parquet or .csv, got "
+                             f"{p.name!r}")
         blob = json.dumps({"format": _FORMAT, "meta": self.meta}, allow_nan=False)
         return write_frame(p, self.frame.loc[:, list(COLUMNS)], blob, "# aeroshell-heating ",
                            parquet_key=_KEY)

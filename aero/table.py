@@ -3,8 +3,9 @@
 A table is a pandas frame with the columns :data:`COLUMNS` (angles in degrees at this edge,
 ``mach`` may be ``inf``), the :class:`aero.panel.Reference` it was made for, and a ``meta``
 dict (mesh hash, model, gas, shadow, base pressure, software version). Files keep all three:
-Parquet in the schema metadata (key ``aeroshell``), CSV in a first line
-``# aeroshell-table {json}``.
+Parquet in the schema metadata (key ``aeroshell``), a CSV (plain, ``pandas.read_csv`` reads
+it) in its sidecar ``<name>.csv.json`` (:mod:`geometry.files`; a CSV written before the sidecar,
+with a first line ``# aeroshell-table {json}``, still reads).
 
 Stability derivatives (:func:`stability_derivatives`) are per radian.
 """

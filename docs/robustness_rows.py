@@ -37,20 +37,25 @@ def main() -> None:
     d = Path(tempfile.mkdtemp(prefix="aeroshell-rows-"))
     sh(f"{a} mesh sphere-cone --max-edge 0.5 -o good.stl", d)
     sh(f"{a} aero {SC.replace('--alpha=-19.3', '--alpha=-30:30:5')} -o db.csv", d)
-    head, body = (d / "db.csv").read_text().split("\n", 1)
+    body = (d / "db.csv").read_text()  # a plain CSV; its metadata is in db.csv.json
+    side = json.loads((d / "db.csv.json").read_text())
     for name, blob in (("meta_empty", {}), ("meta_list", []),
                        ("no_point", {"reference": {"area": 78.5, "length": 10.0}})):
-        (d / f"{name}.csv").write_text("# aeroshell-table " + json.dumps(blob) + "\n" + body)
+        (d / f"{name}.csv").write_text(body)
+        (d / f"{name}.csv.json").write_text(json.dumps({**side, "metadata": blob}))
+    (d / "no_side.csv").write_text(body)  # a table CSV without its sidecar
+    for name in ("no_cm", "nan_cm"):
+        (d / f"{name}.csv.json").write_text(json.dumps(side))
     lines = body.splitlines()
     cols = lines[0].split(",")
     k = cols.index("Cm")
     no_cm = "\n".join(",".join(v for i, v in enumerate(r.split(",")) if i != k) for r in lines)
-    (d / "no_cm.csv").write_text(head + "\n" + no_cm + "\n")
+    (d / "no_cm.csv").write_text(no_cm + "\n")
     nan = lines[:]
     row = nan[4].split(",")
     row[k] = "nan"
     nan[4] = ",".join(row)
-    (d / "nan_cm.csv").write_text(head + "\n" + "\n".join(nan) + "\n")
+    (d / "nan_cm.csv").write_text("\n".join(nan) + "\n")
     (d / "junk.stl").write_bytes(os.urandom(300))
     (d / "fake.ply").write_bytes(b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
                                  b"end_header\n1\n2\n3\n")
@@ -86,6 +91,7 @@ def main() -> None:
         ("tables", f"trim {SC.replace(' --alpha=-19.3', '')} --cg 2,0,0.3 --table meta_list.csv"),
         ("tables", f"trim {SC.replace(' --alpha=-19.3', '')} --cg 2,0,0.3 --table no_point.csv"),
         ("tables", f"trim {SC.replace(' --alpha=-19.3', '')} --cg 2,0,0.3 --table no_cm.csv"),
+        ("tables", f"trim {SC.replace(' --alpha=-19.3', '')} --cg 2,0,0.3 --table no_side.csv"),
         ("size", f"aero {SC.replace('--alpha=-19.3', '--alpha=0:1e6:0.001')}"),
         ("size", f"aero {SC.replace('--alpha=-19.3', '--alpha=0:1e9:1e-9')}"),
         ("size", "aero sphere_cone_10m --max-edge 1e-4"),

@@ -7,7 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: First-line tag of a flight written as CSV (the summary follows as JSON).
+#: Kind of a flight's CSV metadata (sidecar ``kind`` ``aeroshell-flight``; the first line of a
+#: CSV written before the sidecar).
 _CSV_TAG = "# aeroshell-flight "
 
 
@@ -22,8 +23,8 @@ class FlightResult:
 
     def write(self, path):
         """Write the history as ``.parquet`` or ``.csv`` (by suffix) atomically, with the
-        summary in the metadata (Parquet key ``aeroshell``; CSV first line
-        ``# aeroshell-flight {json}``)."""
+        summary in the metadata (Parquet key ``aeroshell``; a CSV is plain, its summary in the
+        sidecar ``<name>.csv.json``, see :mod:`geometry.files`)."""
         import json
         from pathlib import Path
 

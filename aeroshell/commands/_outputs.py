@@ -26,6 +26,11 @@ The promise, for every option that names an output:
 3. **Renamed together** at the end of the ``with`` block: every target is replaced, or — if a
    rename fails — the targets already replaced are restored. An exception or Ctrl-C inside the
    block removes every temporary file: no partial output, no lost file.
+   A ``.csv`` output travels with its metadata sidecar (``pf.csv`` -> ``pf.csv.json``,
+   :func:`geometry.files.sidecar_of`): a sidecar written beside the temporary CSV is renamed
+   with it (both committed or neither), and a CSV written without one removes the target's
+   old sidecar, which described another file. The sidecar counts as an output in step 1 (it
+   must not be an input, nor a folder).
 4. **Every OSError** inside the block (a full disk, a permission) becomes one line naming the
    path (the target's name, never the temporary one).
 
@@ -48,6 +53,7 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 from aeroshell.commands import _interrupt
+from geometry.files import has_sidecar, sidecar_of
 
 #: argparse destinations that name an output file, and the option the user typed.
 FILE_OUTPUTS = {"output": "--output", "csv": "--csv", "plot": "--plot", "html": "--html"}
@@ -160,7 +166,9 @@ class Outputs:
             raise
         finally:
             self._open = False
-            _interrupt.forget(self._tmp.values())
+            _interrupt.forget([*self._tmp.values(),
+                               *(sidecar_of(self._tmp[o]) for o, p in self.files.items()
+                                 if o in self._tmp and has_sidecar(p))])
 
     def _mkdirs(self, folder: Path) -> None:
         missing = []
@@ -177,7 +185,7 @@ class Outputs:
         for opt, p in self.files.items():
             self._mkdirs(p.parent)
             tmp = p.parent / f".{p.name}{_TAG}{token}{p.suffix}"
-            _interrupt.remember([tmp])
+            _interrupt.remember([tmp, sidecar_of(tmp)] if has_sidecar(p) else [tmp])
             tmp.touch(exist_ok=False)
             self._tmp[opt] = tmp
         for opt, p in self.folders.items():
@@ -187,9 +195,18 @@ class Outputs:
             tmp.mkdir()
             self._tmp[opt] = tmp
 
-    def _pairs(self) -> list[tuple[Path, Path]]:
-        """(temporary, final) file pairs to rename, folders' contents included."""
-        pairs = [(self._tmp[o], p) for o, p in self.files.items()]
+    def _pairs(self) -> list[tuple[Path | None, Path]]:
+        """(temporary, final) file pairs to rename, folders' contents included; a temporary
+        ``None`` removes the final file (the old sidecar of a CSV written without one)."""
+        pairs: list[tuple[Path | None, Path]] = []
+        for o, p in self.files.items():
+            if has_sidecar(p):
+                side = sidecar_of(self._tmp[o])
+                if side.exists():
+                    pairs.append((side, sidecar_of(p)))
+                elif sidecar_of(p).is_file():
+                    pairs.append((None, sidecar_of(p)))
+            pairs.append((self._tmp[o], p))
         for opt, final in self.folders.items():
             stage = self._tmp[opt]
             if not final.exists():
@@ -205,23 +222,28 @@ class Outputs:
         done: list[tuple[Path, Path | None]] = []
         try:
             for tmp, final in self._pairs():
-                if final.is_dir() and not tmp.is_dir():
+                if final.is_dir() and (tmp is None or not tmp.is_dir()):
                     raise OutputError(f"cannot write {final}: it is a folder")
                 self._mkdirs(final.parent)
                 backup = None
-                if final.exists() and not tmp.is_dir():
+                if final.exists() and (tmp is None or not tmp.is_dir()):
                     backup = final.parent / f".{final.name}{_TAG}backup-{token}"
                     try:
                         os.link(final, backup)
                     except OSError:
                         shutil.copy2(final, backup)
-                os.replace(tmp, final)
+                if tmp is None:
+                    final.unlink()
+                else:
+                    os.replace(tmp, final)
                 done.append((final, backup))
         except BaseException:
             for final, backup in reversed(done):
                 with contextlib.suppress(OSError):
                     if backup is not None:
                         os.replace(backup, final)
+                    elif not final.exists():
+                        pass
                     elif final.is_dir():
                         shutil.rmtree(final)
                     else:
@@ -303,6 +325,11 @@ def _path(option: str, value, kind: str = "file") -> Path:
     return Path(text)
 
 
+def _with_sidecar(p: Path) -> list[Path]:
+    """The files an output ``p`` writes: itself and, for a CSV, its metadata sidecar."""
+    return [p, sidecar_of(p)] if has_sidecar(p) else [p]
+
+
 def plan_outputs(
     args=None,
     inputs: Iterable = (),
@@ -359,6 +386,10 @@ def plan_outputs(
             raise OutputError(f"{opt} {str(p)!r} is a folder; give a file name")
         if p.exists() and not p.is_file():
             raise OutputError(f"{opt} {str(p)!r} exists and is not a regular file")
+        side = sidecar_of(p)
+        if has_sidecar(p) and side.exists() and not side.is_file():
+            raise OutputError(f"{opt} {str(p)!r}: its metadata sidecar {str(side)!r} exists "
+                              "and is not a regular file")
         _check_folder_writable(opt, p, p.parent)
     for opt, p in out_folders.items():
         if p.exists() and not p.is_dir():
@@ -366,17 +397,23 @@ def plan_outputs(
         if p.exists() and not os.access(p, os.W_OK | os.X_OK):
             raise OutputError(f"{opt} {str(p)!r}: folder is not writable")
         _check_folder_writable(opt, p, p.parent)
+    # an input CSV is read with its sidecar, an output CSV written with its own: all count
+    in_sides = [sidecar_of(i) for i in in_paths if has_sidecar(i)]
+    in_paths += [s for s in in_sides if _exists(s)]
     for opt, p in out_files.items():
-        for i in in_paths:
-            if _same(p, i):
-                raise OutputError(f"{opt} {str(p)!r} is also an input of this command; "
-                                  "write to another file")
+        for q in _with_sidecar(p):
+            for i in in_paths:
+                if _same(q, i):
+                    what = "" if q == p else f" (its metadata sidecar {str(q)!r})"
+                    raise OutputError(f"{opt} {str(p)!r}{what} is also an input of this "
+                                      "command; write to another file")
     seen: dict[str, str] = {}
     for opt, p in out_files.items():
-        key = os.path.abspath(p)
-        if key in seen:
-            raise OutputError(f"{opt} and {seen[key]} name the same file {str(p)!r}")
-        seen[key] = opt
+        for q in _with_sidecar(p):
+            key = os.path.abspath(q)
+            if key in seen:
+                raise OutputError(f"{opt} and {seen[key]} name the same file {str(q)!r}")
+            seen[key] = opt
     for opt, p in out_folders.items():
         for i in in_paths:
             if _same(p, i):

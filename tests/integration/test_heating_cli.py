@@ -76,7 +76,7 @@ def test_database_mode_writes_a_readable_file(capsys, tmp_path):
     assert lq.shape == (lr.size, lv.size)
 
 
-@pytest.mark.parametrize("name, extra", [("heat.csv", []),
+@pytest.mark.parametrize("name, extra", [("heat.txt", []),
                                          ("heat.parquet", ["--density-range", "1e-2:1e-5"])])
 def test_bad_database_request_writes_nothing(capsys, tmp_path, name, extra):
     path = tmp_path / name
