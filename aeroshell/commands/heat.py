@@ -18,7 +18,7 @@ Flags
 ``--temperature``     freestream temperature, K [180] (speed of sound, enthalpy).
 ``--wall-temperature`` K [300].  ``--hot-wall`` Tauber's (1 - h_w/H_0) factor at stagnation.
 ``--nose-radius``     effective nose radius, m [from the mesh].  ``--re-theta`` transition [200].
-``--database PATH``   write a heating database (``.parquet``) over ``--alpha`` x
+``--database PATH``   write a heating database (``.parquet``, or ``.csv`` + sidecar) over ``--alpha`` x
                       ``--density-range`` x ``--velocity-range`` instead of one condition.
 ``--json``            one JSON object on stdout (W/m^2, m).
 """
@@ -65,7 +65,7 @@ def add_parser(subparsers) -> None:
                    help="momentum-thickness Reynolds number of transition (auto) [200]")
     p.add_argument("--max-edge", type=float, default=None, help="mesh size of a built-in, m")
     p.add_argument("--database", default=None, metavar="PATH",
-                   help="write a heating database (.parquet) instead of one condition")
+                   help="write a heating database (.parquet or .csv) instead of one condition")
     p.add_argument("--density-range", default="1e-7:1e-1",
                    help="database densities LOW:HIGH, kg/m^3 [1e-7:1e-1]")
     p.add_argument("--velocity-range", default="500:7500",
@@ -122,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     edge = _args.max_edge(args.max_edge)
     mesh_text = _args.path_text(args.mesh, "MESH")
     outputs = plan_outputs(args, inputs=[mesh_text], files={"--database": args.database},
-                           suffixes={"--database": (".parquet",)})
+                           suffixes={"--database": (".parquet", ".csv")})
     if args.database is None:
         if args.velocity is None or args.density is None:
             raise ValueError("give --velocity (m/s) and --density (kg/m^3), or --database PATH")
