@@ -273,7 +273,9 @@ def sweep(
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=nd * (2 if shadow == "occlusion" and not prep.convex else 1),
+        # one step per direction of the occlusion rows (any mesh, shadow "occlusion") and
+        # one per direction of the kernel batches: the bar ends exactly at its total
+        bar = tqdm(total=nd * (2 if shadow == "occlusion" else 1),
                    desc="aero", unit="dir", file=__import__("sys").stderr, leave=False)
     ptr, idx, frac = _occlusion_rows(mesh, dirs, shadow, samples, bar)
     cpb = np.array([flow.base_cp(m, gas.gamma, base) for m in mv])

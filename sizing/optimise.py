@@ -277,7 +277,7 @@ def optimise(fn: Callable[[np.ndarray], Evaluation], lower: Sequence[float],
                          "feasible_fraction": float(np.mean(ok)),
                          "least_violation": float(np.min(cv)) if len(cv) else 0.0})
             del best
-            if bar is not None:
+            if bar is not None and bar.n < bar.total:  # never past its total
                 bar.update(1)
                 if math.isfinite(best_obj):
                     bar.set_postfix(best=f"{best_obj:.6g}")

@@ -211,3 +211,66 @@ def table(frame) -> list[dict]:
                      "aeroshell": value, "detail": detail, "difference": diff,
                      "study": study})
     return rows
+
+
+#: Settings that name a case in :func:`run_summary` (those present, in this order).
+_CASE_KEYS = ("vehicle", "entry_velocity_kms", "decelerator", "entry_mass_t", "scale",
+              "fpa_offset_deg", "case_label")
+
+
+def _case_text(row) -> str:
+    import pandas as pd
+
+    parts = []
+    for k in _CASE_KEYS:
+        if k in row and not (isinstance(row[k], float) and pd.isna(row[k])):
+            v = row[k]
+            parts.append(f"{k}={v:g}" if isinstance(v, float | int) else f"{k}={v}")
+    return ", ".join(parts) or f"case {row.get('case_id', '?')}"
+
+
+def run_summary(frame, limit: int = 4) -> list[str]:
+    """The headline results of a study's store frame (:meth:`studies.store.Store.frame`), as a
+    few lines for the end of ``aeroshell study``: cases ok and failed; the best feasible
+    positive payload and its case (a ``size`` study); the paper's headlines the study holds
+    (at most ``limit``, aeroshell's value beside the paper's); otherwise the range of each
+    numeric result (at most ``limit`` of them)."""
+    import numpy as np
+    import pandas as pd
+
+    if frame is None or len(frame) == 0:
+        return ["no case recorded yet"]
+    status = frame["status"] if "status" in frame else None
+    n_ok = int((status == "ok").sum()) if status is not None else len(frame)
+    n_failed = int((status == "failed").sum()) if status is not None else 0
+    lines = [f"cases: {n_ok} ok, {n_failed} failed of {len(frame)} recorded"]
+    if n_failed and "error" in frame:
+        first = frame.loc[frame["status"] == "failed", "error"].dropna()
+        if len(first):
+            lines.append(f"  first failure: {str(first.iloc[0]).splitlines()[0][:120]}")
+    ok = _ok(frame)
+    if "payload_t" in frame:
+        if len(ok):
+            r = ok.loc[ok["payload_t"].idxmax()]
+            frac = (f", payload fraction {float(r['payload_fraction']):.3f}"
+                    if "payload_fraction" in r else "")
+            lines.append(f"best design: payload {float(r['payload_t']):.2f} t{frac} "
+                         f"({_case_text(r)})")
+        else:
+            lines.append("best design: none (no case is feasible with a positive payload)")
+        shown = [h for h in table(frame) if h["aeroshell"] is not None][:limit]
+        for h in shown:
+            lines.append(f"  {h['what']}: {h['aeroshell']:.3g} {h['unit']} (paper "
+                         f"{h['paper']}; {h['detail']})")
+        return lines
+    done = frame[status == "ok"] if status is not None else frame
+    skip = {"case_id", "index", "status", "error", "seconds", "seed", *_CASE_KEYS}
+    numeric = [c for c in done.columns if c not in skip
+               and pd.api.types.is_numeric_dtype(done[c])
+               and not pd.api.types.is_bool_dtype(done[c]) and done[c].notna().any()]
+    for c in numeric[:limit]:
+        v = done[c].to_numpy(dtype=float)
+        v = v[np.isfinite(v)]
+        if v.size:
+            lines.append(f"  {c}: {v.min():.4g} .. {v.max():.4g} over {v.size} cases")
+    return lines

@@ -295,3 +295,59 @@ def resolve_mesh(text: str, max_edge: float | None = None):
         f"{text!r} is neither a mesh file nor a built-in vehicle; vehicles: "
         f"{', '.join(vehicles)}"
     )
+
+
+#: A printed negative zero (``-0``, ``-0.000``), not part of a longer number or a word.
+_NEGATIVE_ZERO = None
+
+
+def no_negative_zero(text: str) -> str:
+    """``text`` with every printed negative zero (``-0``, ``-0.000``: a value that rounds to
+    zero at the printed precision) written without its sign; a space takes the sign's place
+    when one precedes it, so that columns stay aligned."""
+    import re
+
+    global _NEGATIVE_ZERO
+    if _NEGATIVE_ZERO is None:
+        _NEGATIVE_ZERO = re.compile(r"(^|[^\w.+-])-(0(?:\.0*)?)(?![\w.])", re.MULTILINE)
+    return _NEGATIVE_ZERO.sub(
+        lambda m: m.group(1) + (" " if m.group(1) == " " else "") + m.group(2), text)
+
+
+def table_text(frame, digits: int = 5, shared: tuple[str, ...] = ()) -> str:
+    """A frame as a text table at ``digits`` significant digits of each column's largest
+    value (of the largest of the ``shared`` columns, for quantities of one scale such as the
+    coefficients): values round to that precision and print in fixed point without trailing
+    zeros (a ``-1.99e-18`` side force beside axial coefficients of order 1 prints as ``0``, a
+    small real value as ``0.00006``), a negative zero prints as ``0``, inf as ``inf``.
+    """
+    import numpy as np
+
+    out = frame.copy()
+
+    def largest(names) -> float:
+        v = np.abs(out.loc[:, list(names)].to_numpy(dtype=float)).ravel()
+        v = v[np.isfinite(v)]
+        return float(v.max()) if v.size else 0.0
+
+    def text(x: float, decimals: int) -> str:
+        if not np.isfinite(x):
+            return str(x)
+        if decimals < 0:
+            return f"{x:.{digits}g}"
+        t = f"{x:.{decimals}f}"
+        t = t.rstrip("0").rstrip(".") if "." in t else t
+        return "0" if t in ("-0", "") else t
+
+    group = [c for c in shared if c in out.columns]
+    group_top = largest(group) if group else 0.0
+    for name in out.columns:
+        col = out[name]
+        if not np.issubdtype(col.dtype, np.floating):
+            continue
+        top = group_top if name in group else largest([name])
+        decimals = digits - 1 - int(np.floor(np.log10(top))) if top > 0 else 0
+        v = col.to_numpy(dtype=float)
+        v = np.where(np.isfinite(v), np.round(v, max(decimals, 0)), v) + 0.0  # -0.0 -> 0.0
+        out[name] = [text(x, decimals) for x in v]
+    return no_negative_zero(out.to_string(index=False))

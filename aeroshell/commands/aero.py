@@ -24,7 +24,8 @@ Flags
 ``-o/--output``     write the table (``.csv`` or ``.parquet``, with metadata).
 ``--json``          print ``{"reference", "meta", "rows"}`` as one JSON object on stdout
                     (non-finite numbers as the strings ``"inf"``/``"nan"``).
-``--no-progress``   no progress bar (it is shown on stderr for sweeps of 2000+ conditions).
+``--no-progress``   no progress bar (it is shown on stderr, when stderr is a terminal, for
+                    sweeps of 2000+ conditions).
 """
 
 from __future__ import annotations
@@ -119,7 +120,7 @@ def run(args) -> int:
         tab = table.build_table(
             body, alpha, beta, mach, model=args.model, gas=gas, reference=ref,
             shadow=args.shadow, base=args.base, samples=args.samples,
-            progress=(not args.no_progress) and n >= PROGRESS_MIN,
+            progress=(not args.no_progress) and n >= PROGRESS_MIN and sys.stderr.isatty(),
         )
         _args.check_finite(tab.frame.loc[:, list(panel.COEFFICIENTS)].to_numpy(),
                            "the aerodynamic table")
@@ -132,7 +133,7 @@ def run(args) -> int:
         rows = [{k: _finite(v) for k, v in r.items()} for r in tab.frame.to_dict("records")]
         _args.print_json({"reference": ref.as_dict(), "meta": tab.meta, "rows": rows})
     elif not args.output:
-        print(tab.frame.to_string(index=False, float_format=lambda x: f"{x:.5g}"))
+        print(_args.table_text(tab.frame, digits=6, shared=tuple(panel.COEFFICIENTS)))
     return 0
 
 

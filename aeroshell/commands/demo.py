@@ -27,7 +27,10 @@ SLENDER = "ellipsled_10x30"
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("demo", help="run the pipeline on the paper's baseline vehicles",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--out", default="demo_out", help="output folder [demo_out]")
+    p.add_argument("-o", "--output", dest="output_dir", default="demo_out", metavar="DIR",
+                   help="output folder [demo_out]")
+    p.add_argument("--out", dest="output_dir", default=argparse.SUPPRESS,
+                   help=argparse.SUPPRESS)  # the old spelling, kept for scripts
     p.add_argument("--case", default="baseline", help="built-in case [baseline]")
     p.add_argument("--no-page", action="store_true", help="skip the browser page")
     p.add_argument("--quiet", action="store_true", help="print only the final comparison")
@@ -38,16 +41,16 @@ def run(args: argparse.Namespace) -> int:
     from aeroshell import cases
     from aeroshell.commands._outputs import plan_outputs
 
-    outputs = plan_outputs(args)  # --out: a folder, written all at once at the end
+    outputs = plan_outputs(args)  # --output: a folder, written all at once at the end
     if "\x00" in str(args.case) or not str(args.case).strip():
         raise ValueError(f"--case must name a built-in case or a .toml file, got {args.case!r}")
     case = cases.load(args.case)
     if BLUNT not in case.vehicles or SLENDER not in case.vehicles:
         raise ValueError(f"--case {args.case!r} must define vehicles {BLUNT!r} and {SLENDER!r}")
-    out = Path(args.out)
+    out = Path(args.output_dir)
     t0 = time.perf_counter()
     with outputs.commit():
-        _run(args, out, outputs.folder("--out"))
+        _run(args, out, outputs.folder("--output"))
     print(f"\naeroshell demo: wrote {out}/ in {time.perf_counter() - t0:.1f} s")
     return 0
 

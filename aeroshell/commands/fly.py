@@ -71,7 +71,7 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(s, allow_nan=False))
         return 0
-    print(_format(s, args))
+    print(_args.no_negative_zero(_format(s, args)))
     return 0
 
 

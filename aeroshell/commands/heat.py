@@ -11,7 +11,7 @@ Flags
 ``MESH``              mesh file (body frame, m) or built-in vehicle name (``--max-edge``).
 ``--velocity``        freestream speed, m/s (> 0).   ``--density`` freestream density, kg/m^3 (> 0).
 ``--alpha``           angle(s) of attack, deg (a built-in vehicle defaults to its trim angle);
-                      a negative value needs the = form.  ``--beta`` sideslip, deg [0].
+                      a negative range or list needs the = form.  ``--beta`` sideslip, deg.
 ``--regime``          laminar | turbulent | auto [turbulent, the paper's assumption].
 ``--edge``            newtonian | sonic-corner edge state [newtonian] (docs/heating.md).
 ``--gamma-eff``       effective shock-layer ratio of specific heats [the gas's, 1.29].
@@ -20,7 +20,9 @@ Flags
 ``--nose-radius``     effective nose radius, m [from the mesh].  ``--re-theta`` transition [200].
 ``--database PATH``   write a heating database (``.parquet``, or ``.csv`` + sidecar) over ``--alpha`` x
                       ``--density-range`` x ``--velocity-range`` instead of one condition.
-``--json``            one JSON object on stdout (W/m^2, m).
+``--json``            one JSON object on stdout, SI with the unit in each name
+                      (``peak_heat_flux_W_m2``, ``nose_radius_m``); the text output prints
+                      heat fluxes in W/cm^2 (1 W/cm^2 = 1e4 W/m^2) and says so.
 """
 
 from __future__ import annotations
@@ -32,6 +34,13 @@ import sys
 #: The edge-state models of aero.heating (kept here so that --help does not import numba).
 EDGE_MODELS = ("newtonian", "sonic-corner")
 REGIMES = ("laminar", "turbulent", "auto")
+#: ``--json`` names of the quantities that have a unit: SI, the unit in the name (the text
+#: output prints heat fluxes in W/cm^2 and says so).
+JSON_NAMES = {"stagnation_heat_flux": "stagnation_heat_flux_W_m2",
+              "radiative_heat_flux": "radiative_heat_flux_W_m2",
+              "peak_heat_flux": "peak_heat_flux_W_m2", "peak_point": "peak_point_m",
+              "peak_running_length": "peak_running_length_m",
+              "stagnation_point": "stagnation_point_m", "nose_radius": "nose_radius_m"}
 
 
 def add_parser(subparsers) -> None:
@@ -40,7 +49,8 @@ def add_parser(subparsers) -> None:
         description="Stagnation (Sutton-Graves, Tauber-Sutton radiative) and acreage (Lees "
                     "laminar, Eckert turbulent) heat flux on a mesh at one condition, or a "
                     "heating database over density x speed x alpha (docs/heating.md).",
-        epilog="A negative angle needs the = form: --alpha=-19.3",
+        epilog="A range or list starting with a negative angle needs the = form: "
+               "--alpha=-25:-15:5 (a plain --alpha -19.3 works)",
     )
     p.add_argument("mesh", metavar="MESH", help="mesh file or built-in vehicle name")
     p.add_argument("--velocity", type=float, default=None, help="freestream speed, m/s")
@@ -140,16 +150,16 @@ def run(args: argparse.Namespace) -> int:
         None, vehicle, f"--alpha is required for {args.mesh!r} (no design trim angle)")
     res = heating.surface_heating(mesh, rho, v, math.radians(alpha), math.radians(args.beta),
                                   opt)
-    out = res.summary(mesh)
+    summary = res.summary(mesh)
+    out = {JSON_NAMES.get(k, k): v for k, v in summary.items()}
     out["mesh"] = str(args.mesh)
-    out["units"] = {"heat_flux": "W/m^2", "length": "m"}
     if args.json:
         import json
 
         json.dump(out, sys.stdout, allow_nan=False)
         sys.stdout.write("\n")
         return 0
-    p = out["peak_point"]
+    p = summary["peak_point"]
     print(f"{args.mesh}: rho={rho:g} kg/m^3, V={v:g} m/s (Mach {res.mach:.1f}), "
           f"alpha={alpha:g} deg, regime {opt.regime}, nose radius {res.nose_radius:.3g} m")
     print(f"  stagnation heat flux  {res.stagnation_heat_flux / 1e4:9.2f} W/cm^2 (convective, "
@@ -158,7 +168,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"  peak heat flux        {res.peak_heat_flux / 1e4:9.2f} W/cm^2 at x={p[0]:.3f} "
           f"y={p[1]:.3f} z={p[2]:.3f} m ({out.get('peak_region', 'surface')}, "
           f"{'turbulent' if out['peak_turbulent'] else 'laminar'}, running length "
-          f"{out['peak_running_length']:.2f} m)")
+          f"{summary['peak_running_length']:.2f} m)")
     return 0
 
 

@@ -71,7 +71,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
     q = kinds.add_parser("case", help="every vehicle of a built-in case, into a folder")
     q.add_argument("name", help=f"case name ({', '.join(defaults.case_names())}) or a .toml file")
-    q.add_argument("--out-dir", default="meshes", help="folder for the meshes [meshes]")
+    q.add_argument("-o", "--output", "--out-dir", dest="out_dir", default="meshes",
+                   metavar="DIR", help="folder for the meshes [meshes]")
     q.add_argument("--format", default="stl", choices=["stl", "obj", "ply", "glb"])
     q.add_argument("--json", action="store_true", help="print the summaries as one JSON object")
     q.set_defaults(run=run_case)

@@ -96,7 +96,7 @@ def run(args) -> int:
     if args.json:
         print(json.dumps(tres.clean_json(doc), allow_nan=False))
     else:
-        print(_format(doc, res, fold))
+        print(_args.no_negative_zero(_format(doc, res, fold)))
     return 0 if res.feasible else 1
 
 

@@ -18,6 +18,7 @@ writes the plots and the HTML page.
 from __future__ import annotations
 
 import argparse
+import sys
 
 
 def _epilog() -> str:
@@ -33,8 +34,10 @@ def add_parser(subparsers) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("study", metavar="STUDY", help="built-in study name or a study .toml file")
-    p.add_argument("-o", "--out", default=None,
+    p.add_argument("-o", "--output", dest="output_dir", default=None, metavar="DIR",
                    help="study folder (default runs/NAME); resumed when it exists")
+    p.add_argument("--out", dest="output_dir", default=argparse.SUPPRESS,
+                   help=argparse.SUPPRESS)  # the old spelling, kept for scripts
     p.add_argument("--workers", default="2", help="worker processes (default 2)")
     p.add_argument("--executor", default=None,
                    help="serial | joblib | dask (default joblib; dask with --scheduler)")
@@ -83,7 +86,7 @@ def run(args) -> int:
     # a built-in name is not a path, even where a folder of that name exists (the default
     # output folder of an earlier run, say): only a .toml file is an input
     inputs = [name] if name.lower().endswith(".toml") else []
-    plan_outputs(args, inputs=inputs)  # --out: a folder (or one that can be made)
+    plan_outputs(args, inputs=inputs)  # --output: a folder (or one that can be made)
 
     from sizing import executors
     from studies import evaluators, study
@@ -105,9 +108,9 @@ def run(args) -> int:
     # before anything is expanded, imported or stored
     study.check_limits(s, where=f"study {name!r}")
     study.check_case_ids(s, where=f"study {name!r}:")
-    folder = Path(args.out) if args.out is not None else Path("runs") / s.name
-    if args.out is None:
-        plan_outputs(folders={"--out": folder}, inputs=inputs)
+    folder = Path(args.output_dir) if args.output_dir is not None else Path("runs") / s.name
+    if args.output_dir is None:
+        plan_outputs(folders={"--output": folder}, inputs=inputs)
     folder.parent.mkdir(parents=True, exist_ok=True)  # the store makes the folder itself
     opts = {"scheduler": scheduler} if kind == "dask" else {}
     ex = executors.get(kind, workers, **opts)
@@ -115,7 +118,8 @@ def run(args) -> int:
         if scheduler is not None:
             ex.connect()  # an unreachable scheduler is one line before any case or file
         summary = srun.run(s, folder, ex, retry_failed=args.retry_failed,
-                           progress=not args.json, restart=args.restart)
+                           progress=not args.json and sys.stderr.isatty(),
+                           restart=args.restart)
     finally:
         ex.close()
     if args.json:
@@ -123,4 +127,21 @@ def run(args) -> int:
     else:
         print(f"study {s.name}: {summary.n_cases} cases, {summary.skipped} already done, "
               f"{summary.computed} computed ({summary.failed} failed) -> {summary.store}")
+        for line in _headlines(folder):
+            print(line)
     return 0
+
+
+def _headlines(folder) -> list[str]:
+    """The study's headline results from its store (studies.headlines.run_summary), then how
+    to get the rest."""
+    from studies import headlines
+    from studies.store import Store
+
+    store = Store(folder, None, read_only=True)
+    try:
+        frame = store.frame()
+    finally:
+        store.close()
+    return [*headlines.run_summary(frame),
+            f"plots and the full tables: aeroshell report {folder}"]

@@ -147,19 +147,21 @@ def _range(text: str) -> tuple[float, float]:
 
 
 def _print_line(line) -> None:
+    def _say(text: str) -> None:
+        print(_args.no_negative_zero(text))
 
     c = line.coefficients
-    print(f"CG trim line at alpha_T = {line.alpha_deg:g} deg  (L/D {c['LD']:.4f}, "
+    _say(f"CG trim line at alpha_T = {line.alpha_deg:g} deg  (L/D {c['LD']:.4f}, "
           f"CD {c['CD']:.4f}, CL {c['CL']:.4f})")
     ax = "none" if line.axis_crossing is None else f"{line.axis_crossing:.4f} m"
-    print(f"  crosses the axis at x = {ax}; direction (x, z) = "
+    _say(f"  crosses the axis at x = {ax}; direction (x, z) = "
           f"({line.direction[0]:.4f}, {line.direction[1]:.4f})")
     if line.neutral_point is not None:
-        print(f"  neutral point (Cm_alpha = 0) at (x, z) = ({line.neutral_point[0]:.4f}, "
+        _say(f"  neutral point (Cm_alpha = 0) at (x, z) = ({line.neutral_point[0]:.4f}, "
               f"{line.neutral_point[1]:.4f}) m")
     for a, b in line.stable_segments():
-        print(f"  stable   ({a[0]:8.4f}, {a[1]:8.4f}) -> ({b[0]:8.4f}, {b[1]:8.4f}) m")
+        _say(f"  stable   ({a[0]:8.4f}, {a[1]:8.4f}) -> ({b[0]:8.4f}, {b[1]:8.4f}) m")
     for a, b in line.unstable_segments():
-        print(f"  UNSTABLE ({a[0]:8.4f}, {a[1]:8.4f}) -> ({b[0]:8.4f}, {b[1]:8.4f}) m")
-    print(f"  Cm_alpha along the line: {min(line.cm_alpha):+.5f} .. "
+        _say(f"  UNSTABLE ({a[0]:8.4f}, {a[1]:8.4f}) -> ({b[0]:8.4f}, {b[1]:8.4f}) m")
+    _say(f"  Cm_alpha along the line: {min(line.cm_alpha):+.5f} .. "
           f"{max(line.cm_alpha):+.5f} /rad")

@@ -49,7 +49,8 @@ def add_parser(subparsers) -> None:
         description="Draw vehicles coloured by Cp at a flight condition, with the freestream, "
                     "lift/drag/resultant vectors, body axes, moment point and CG trim line; "
                     "serve them live on 127.0.0.1 or write one self-contained HTML page.",
-        epilog="A negative angle needs the = form: --alpha=-19.3",
+        epilog="A range or list starting with a negative angle needs the = form: "
+               "--alpha=-25:-15:5 (a plain --alpha -19.3 works)",
     )
     p.add_argument("meshes", metavar="MESH", nargs="+",
                    help="mesh file(s) or built-in vehicle name(s)")

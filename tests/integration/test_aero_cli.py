@@ -64,11 +64,21 @@ def test_csv_and_plain_output(stl, tmp_path, capsys):
     assert rc == 0 and "alpha_deg" in out and "LD" in out
 
 
-def test_progress_bar_on_long_sweep(stl, tmp_path, capsys):
+def test_progress_bar_on_long_sweep(stl, tmp_path, capsys, monkeypatch):
+    """A bar on a terminal only, and never past its total."""
+    import re
+    import sys
+
     argv = ["aero", str(stl), "--alpha=-30:60:0.5", "--beta=-5:5:0.5",
             "-o", str(tmp_path / "big.parquet")]
     assert cli.main(argv) == 0
-    assert "aero:" in capsys.readouterr().err  # tqdm line
+    assert "aero:" not in capsys.readouterr().err  # stderr is not a terminal: no bar
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)
+    assert cli.main(argv) == 0
+    err = capsys.readouterr().err
+    assert "aero:" in err  # tqdm line
+    counts = [(int(a), int(b)) for a, b in re.findall(r"(\d+)/(\d+) \[", err)]
+    assert counts and all(n <= total for n, total in counts)
     assert cli.main([*argv, "--no-progress"]) == 0
     assert "aero:" not in capsys.readouterr().err
 

@@ -187,25 +187,32 @@ def test_a_mesh_far_outside_the_physical_sizes_is_refused(tmp_path, capsys, stl)
     ({"reference": {"area": 78.5, "length": 10}}, None, "lacks moment_point"),
     (None, "drop-Cm", "lacks the column(s) Cm"),
     (None, "nan-Cm", "column Cm has"),
+    ({}, "old-header", "no 'reference'"),  # the format before the sidecar is still read
+    (None, "no-sidecar", "sidecar 'db.csv.json' is missing"),
 ])
 def test_hostile_tables_are_one_line(tmp_path, capsys, blob, frame_edit, word):
+    import io
+
+    import pandas as pd
+
     db = tmp_path / "db.csv"
+    side = tmp_path / "db.csv.json"
     assert run(capsys, "aero", *SC, "--alpha=-30:30:5", "-o", db)[0] == 0
-    head, body = db.read_text().split("\n", 1)
-    if blob is not None:
-        head = "# aeroshell-table " + json.dumps(blob)
-    if frame_edit:
-        import io
-
-        import pandas as pd
-
-        f = pd.read_csv(io.StringIO(body))
+    meta = json.loads(side.read_text())
+    if frame_edit == "old-header":
+        side.unlink()
+        db.write_text("# aeroshell-table " + json.dumps(blob) + "\n" + db.read_text())
+    elif frame_edit == "no-sidecar":
+        side.unlink()
+    elif blob is not None:
+        side.write_text(json.dumps({**meta, "metadata": blob}))
+    if frame_edit in ("drop-Cm", "nan-Cm"):
+        f = pd.read_csv(io.StringIO(db.read_text()))
         if frame_edit == "drop-Cm":
             f = f.drop(columns="Cm")
         else:
             f.loc[3, "Cm"] = float("nan")
-        body = f.to_csv(index=False)
-    db.write_text(head + "\n" + body)
+        db.write_text(f.to_csv(index=False))
     rc, _, err = run(capsys, "trim", *SC, "--cg", "2,0,0.3", "--table", db)
     one_line_error(rc, err, "db.csv", word)
 

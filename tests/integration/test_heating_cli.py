@@ -25,11 +25,19 @@ def test_issue_example_json(capsys):
                                "3e-4", "--alpha=-19.3", "--json"])
     assert rc == 0
     d = json.loads(out)  # strict JSON (no NaN)
-    assert d["stagnation_heat_flux"] == pytest.approx(ht.sutton_graves_mars(3e-4, 5000, 2.5),
-                                                      rel=1e-12)
-    assert d["peak_heat_flux"] >= d["stagnation_heat_flux"]
-    assert len(d["peak_point"]) == 3 and d["peak_region"] in ("nose", "forebody")
+    assert d["stagnation_heat_flux_W_m2"] == pytest.approx(
+        ht.sutton_graves_mars(3e-4, 5000, 2.5), rel=1e-12)
+    assert d["peak_heat_flux_W_m2"] >= d["stagnation_heat_flux_W_m2"]
+    assert len(d["peak_point_m"]) == 3 and d["peak_region"] in ("nose", "forebody")
+    assert d["nose_radius_m"] == pytest.approx(2.5)
     assert d["condition"]["regime"] == "turbulent"
+    # the text output: the same numbers in W/cm^2, and it says so (1 W/cm^2 = 1e4 W/m^2)
+    rc, text, _ = _run(capsys, ["heat", "sphere_cone_10m", "--velocity", "5000", "--density",
+                                "3e-4", "--alpha=-19.3"])
+    import re
+
+    got = float(re.search(r"peak heat flux\s+([0-9.]+) W/cm\^2", text).group(1))
+    assert rc == 0 and got == pytest.approx(d["peak_heat_flux_W_m2"] / 1e4, abs=0.006)
 
 
 def test_edge_model_flag(capsys):
@@ -39,8 +47,9 @@ def test_edge_model_flag(capsys):
     rc2, out2, _ = _run(capsys, [*base, "--edge", "sonic-corner"])
     a, b = json.loads(out), json.loads(out2)
     assert rc == rc2 == 0 and b["condition"]["edge"] == "sonic-corner"
-    assert b["stagnation_heat_flux"] == pytest.approx(a["stagnation_heat_flux"], rel=1e-12)
-    assert b["peak_heat_flux"] >= a["peak_heat_flux"]
+    assert b["stagnation_heat_flux_W_m2"] == pytest.approx(a["stagnation_heat_flux_W_m2"],
+                                                          rel=1e-12)
+    assert b["peak_heat_flux_W_m2"] >= a["peak_heat_flux_W_m2"]
 
 
 def test_text_summary_and_regimes(capsys):
