@@ -181,7 +181,7 @@ def run(args: argparse.Namespace) -> int:
                                        max_faces=args.max_faces)
     if args.html:
         for line in summary.messages:
-            print(line)
+            print(_args.no_negative_zero(line))
         size = Path(args.html).stat().st_size
         print(f"aeroshell view: wrote {args.html} ({size / 1e6:.1f} MB, self-contained)")
         return 0
@@ -269,7 +269,7 @@ def _live(views, args, flight=None) -> int:
             live.send(summary.commands)
             live.set_overlay(summary.overlay_html)
             for line in summary.messages:
-                print(line)
+                print(_args.no_negative_zero(line))
             print(f"aeroshell view: serving {live.web_url} (loopback only); Ctrl-C to stop",
                   flush=True)
             live.serve_forever()
