@@ -69,6 +69,15 @@ def _grep(*words):
     return lambda lines: [x for x in lines if any(w in x for w in words)]
 
 
+def _json_units(lines):
+    """The ``heat --json`` numbers that carry a unit in their name (rounded for the page)."""
+    import json
+
+    d = json.loads(lines[0])
+    return [json.dumps({k: round(v, 1) for k, v in d.items()
+                        if k.endswith(("_W_m2", "_m")) and isinstance(v, float)})]
+
+
 def _block(title: str, texts: list[str]) -> str:
     return f"**{title}**\n\n```\n" + "\n\n".join(texts) + "\n```\n"
 
@@ -112,12 +121,8 @@ def markdown() -> str:
     out.append(_block("Item 9: what the README says, as the code does it", [
         run(f"aeroshell heat {SC} --velocity 5000 --density 3e-4 --alpha=-19.3", d,
             _grep("heat flux")),
-        run(f"python -c \"import json, subprocess, sys; d = json.loads(subprocess.run("
-            f"[sys.executable, '-m', 'aeroshell.cli', 'heat', 'sphere_cone_10m', '--max-edge', "
-            f"'1.5', '--velocity', '5000', '--density', '3e-4', '--alpha=-19.3', '--json'], "
-            f"capture_output=True, text=True).stdout); "
-            f"print({{k: round(v, 1) for k, v in d.items() if k.endswith(('_W_m2', '_m')) "
-            f"and isinstance(v, float)}})\"", d),
+        run(f"aeroshell heat {SC} --velocity 5000 --density 3e-4 --alpha=-19.3 --json", d,
+            _json_units),
         run("aeroshell aero --help", d, lambda lines: next(
             lines[i:i + 2] for i, x in enumerate(lines) if "pressure model" in x)),
         run(f"aeroshell areas {SC} --alpha -19.3", d, lambda lines: lines[:1]),

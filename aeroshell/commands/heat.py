@@ -18,8 +18,9 @@ Flags
 ``--temperature``     freestream temperature, K [180] (speed of sound, enthalpy).
 ``--wall-temperature`` K [300].  ``--hot-wall`` Tauber's (1 - h_w/H_0) factor at stagnation.
 ``--nose-radius``     effective nose radius, m [from the mesh].  ``--re-theta`` transition [200].
-``--database PATH``   write a heating database (``.parquet``, or ``.csv`` + sidecar) over ``--alpha`` x
-                      ``--density-range`` x ``--velocity-range`` instead of one condition.
+``--database PATH``   write a heating database (``.parquet``, or ``.csv`` + sidecar) over
+                      ``--alpha`` x ``--density-range`` x ``--velocity-range`` instead of one
+                      condition.
 ``--json``            one JSON object on stdout, SI with the unit in each name
                       (``peak_heat_flux_W_m2``, ``nose_radius_m``); the text output prints
                       heat fluxes in W/cm^2 (1 W/cm^2 = 1e4 W/m^2) and says so.
