@@ -314,6 +314,14 @@ def no_negative_zero(text: str) -> str:
         lambda m: m.group(1) + (" " if m.group(1) == " " else "") + m.group(2), text)
 
 
+def sidecar_note(path) -> str:
+    """`` (metadata in NAME.csv.json)`` for a CSV output, ``""`` otherwise: what a command
+    adds to its "wrote ..." line so that the user keeps the two files together."""
+    from geometry.files import has_sidecar, sidecar_of
+
+    return f" (metadata in {sidecar_of(str(path)).name})" if has_sidecar(str(path)) else ""
+
+
 def table_text(frame, digits: int = 5, shared: tuple[str, ...] = ()) -> str:
     """A frame as a text table at ``digits`` significant digits of each column's largest
     value (of the largest of the ``shared`` columns, for quantities of one scale such as the

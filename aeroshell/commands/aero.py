@@ -128,7 +128,8 @@ def run(args) -> int:
         if args.output:
             tab.write(outputs["--output"])
     if args.output:
-        print(f"wrote {len(tab)} rows to {args.output}", file=sys.stderr)
+        print(f"wrote {len(tab)} rows to {args.output}{_args.sidecar_note(args.output)}",
+              file=sys.stderr)
     if args.json:
         rows = [{k: _finite(v) for k, v in r.items()} for r in tab.frame.to_dict("records")]
         _args.print_json({"reference": ref.as_dict(), "meta": tab.meta, "rows": rows})

@@ -159,6 +159,7 @@ def _run(args: argparse.Namespace, out: Path, stage: Path) -> None:
     print(f"{'quantity':<56} {'paper':>10} {'aeroshell':>11} {'diff':>8}")
     for q, paper, ours in rows:
         diff = (ours / paper - 1) * 100 if paper else math.nan
+        diff = round(diff, 1) + 0.0 if math.isfinite(diff) else diff  # no "-0.0%"
         print(f"{q:<56} {paper:>10.4g} {ours:>11.4g} {diff:>+7.1f}%")
     print("(differences in areas, volume and k factors are definitions, see meshes/README.md "
           "and docs/trim_areas_sizing.md)")

@@ -110,7 +110,10 @@ def _format(s: dict, args) -> str:
         d = s["descent"]
         lines.append(f"  gravity-turn thrust {d['thrust']:.0f} N (T/W {d['thrust_to_weight']:.2f}"
                      f" Mars), {d['iterations']} evaluations")
-    for k in ("output", "plot_dir"):
-        if getattr(args, k, None):
-            lines.append(f"  wrote {getattr(args, k)}")
+    from aeroshell.commands import _args
+
+    if getattr(args, "output", None):
+        lines.append(f"  wrote {args.output}{_args.sidecar_note(args.output)}")
+    if getattr(args, "plot_dir", None):
+        lines.append(f"  wrote {args.plot_dir}")
     return "\n".join(lines)

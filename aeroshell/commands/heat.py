@@ -195,6 +195,7 @@ def _database(args, opt, alphas, rho_rng, v_rng, edge, outputs) -> int:
         json.dump(summary, sys.stdout, allow_nan=False, default=float)
         sys.stdout.write("\n")
     else:
-        print(f"wrote {len(db)} rows to {args.database} ({rho.size} densities x {vel.size} "
+        print(f"wrote {len(db)} rows to {args.database}{_args.sidecar_note(args.database)} "
+              f"({rho.size} densities x {vel.size} "
               f"speeds x {len(alphas)} angles)")
     return 0
