@@ -21,8 +21,8 @@ The promise, for every option that names an output:
    one-line :class:`OutputError` (a ``ValueError``: exit status 2) naming the option and path.
 2. **Written to temporary files** next to their targets (hidden names ending in the target's
    suffix, so libraries that choose a format from the name still work). A folder output
-   (``demo --out``, ``mesh case --out-dir``) is a temporary staging folder
-   (``outputs.folder("--out")``).
+   (``demo -o DIR``, ``mesh case --out-dir``) is a temporary staging folder
+   (``outputs.folder("--output")``).
 3. **Renamed together** at the end of the ``with`` block: every target is replaced, or — if a
    rename fails — the targets already replaced are restored. An exception or Ctrl-C inside the
    block removes every temporary file: no partial output, no lost file.
