@@ -11,16 +11,19 @@ Flags
 ``MESH``              mesh file (body frame, m) or built-in vehicle name (``--max-edge``).
 ``--velocity``        freestream speed, m/s (> 0).   ``--density`` freestream density, kg/m^3 (> 0).
 ``--alpha``           angle(s) of attack, deg (a built-in vehicle defaults to its trim angle);
-                      a negative value needs the = form.  ``--beta`` sideslip, deg [0].
+                      a negative range or list needs the = form.  ``--beta`` sideslip, deg.
 ``--regime``          laminar | turbulent | auto [turbulent, the paper's assumption].
 ``--edge``            newtonian | sonic-corner edge state [newtonian] (docs/heating.md).
 ``--gamma-eff``       effective shock-layer ratio of specific heats [the gas's, 1.29].
 ``--temperature``     freestream temperature, K [180] (speed of sound, enthalpy).
 ``--wall-temperature`` K [300].  ``--hot-wall`` Tauber's (1 - h_w/H_0) factor at stagnation.
 ``--nose-radius``     effective nose radius, m [from the mesh].  ``--re-theta`` transition [200].
-``--database PATH``   write a heating database (``.parquet``) over ``--alpha`` x
-                      ``--density-range`` x ``--velocity-range`` instead of one condition.
-``--json``            one JSON object on stdout (W/m^2, m).
+``--database PATH``   write a heating database (``.parquet``, or ``.csv`` + sidecar) over
+                      ``--alpha`` x ``--density-range`` x ``--velocity-range`` instead of one
+                      condition.
+``--json``            one JSON object on stdout, SI with the unit in each name
+                      (``peak_heat_flux_W_m2``, ``nose_radius_m``); the text output prints
+                      heat fluxes in W/cm^2 (1 W/cm^2 = 1e4 W/m^2) and says so.
 """
 
 from __future__ import annotations
@@ -31,6 +34,13 @@ import math
 #: The edge-state models of aero.heating (kept here so that --help does not import numba).
 EDGE_MODELS = ("newtonian", "sonic-corner")
 REGIMES = ("laminar", "turbulent", "auto")
+#: ``--json`` names of the quantities that have a unit: SI, the unit in the name (the text
+#: output prints heat fluxes in W/cm^2 and says so).
+JSON_NAMES = {"stagnation_heat_flux": "stagnation_heat_flux_W_m2",
+              "radiative_heat_flux": "radiative_heat_flux_W_m2",
+              "peak_heat_flux": "peak_heat_flux_W_m2", "peak_point": "peak_point_m",
+              "peak_running_length": "peak_running_length_m",
+              "stagnation_point": "stagnation_point_m", "nose_radius": "nose_radius_m"}
 
 #: Physical ranges of the heating condition and model options, checked before any work.
 #: Densities: six decades below the continuum limit (aero.heating.RHO_CONTINUUM, 1e-6 kg/m^3,
@@ -59,7 +69,8 @@ def add_parser(subparsers) -> None:
         description="Stagnation (Sutton-Graves, Tauber-Sutton radiative) and acreage (Lees "
                     "laminar, Eckert turbulent) heat flux on a mesh at one condition, or a "
                     "heating database over density x speed x alpha (docs/heating.md).",
-        epilog="A negative angle needs the = form: --alpha=-19.3",
+        epilog="A range or list starting with a negative angle needs the = form: "
+               "--alpha=-25:-15:5 (a plain --alpha -19.3 works)",
     )
     p.add_argument("mesh", metavar="MESH", help="mesh file or built-in vehicle name")
     p.add_argument("--velocity", type=float, default=None, help="freestream speed, m/s")
@@ -84,7 +95,7 @@ def add_parser(subparsers) -> None:
                    help="momentum-thickness Reynolds number of transition (auto) [200]")
     p.add_argument("--max-edge", type=float, default=None, help="mesh size of a built-in, m")
     p.add_argument("--database", default=None, metavar="PATH",
-                   help="write a heating database (.parquet) instead of one condition")
+                   help="write a heating database (.parquet or .csv) instead of one condition")
     p.add_argument("--density-range", default="1e-7:1e-1",
                    help="database densities LOW:HIGH, kg/m^3 [1e-7:1e-1]")
     p.add_argument("--velocity-range", default="500:7500",
@@ -206,7 +217,7 @@ def run(args: argparse.Namespace) -> int:
     edge = _args.max_edge(args.max_edge)
     mesh_text = _args.path_text(args.mesh, "MESH")
     outputs = plan_outputs(args, inputs=[mesh_text], files={"--database": args.database},
-                           suffixes={"--database": (".parquet",)})
+                           suffixes={"--database": (".parquet", ".csv")})
     if args.database is None:
         if args.velocity is None or args.density is None:
             raise ValueError("give --velocity (m/s) and --density (kg/m^3), or --database PATH")
@@ -222,13 +233,13 @@ def run(args: argparse.Namespace) -> int:
     mesh, vehicle = _args.resolve_mesh(mesh_text, edge)
     alpha = float(alphas[0]) if alphas is not None else _args.alpha_deg_or_trim(
         None, vehicle, f"--alpha is required for {args.mesh!r} (no design trim angle)")
-    res, out = checked_heating(mesh, rho, v, alpha, args.beta, opt)
+    res, summary = checked_heating(mesh, rho, v, alpha, args.beta, opt)
+    out = {JSON_NAMES.get(k, k): v for k, v in summary.items()}
     out["mesh"] = str(args.mesh)
-    out["units"] = {"heat_flux": "W/m^2", "length": "m"}
     if args.json:
         _args.print_json(out)  # the whole string is built before anything is printed
         return 0
-    p = out["peak_point"]
+    p = summary["peak_point"]
     print(f"{args.mesh}: rho={rho:g} kg/m^3, V={v:g} m/s (Mach {res.mach:.1f}), "
           f"alpha={alpha:g} deg, regime {opt.regime}, nose radius {res.nose_radius:.3g} m")
     print(f"  stagnation heat flux  {res.stagnation_heat_flux / 1e4:9.2f} W/cm^2 (convective, "
@@ -237,7 +248,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"  peak heat flux        {res.peak_heat_flux / 1e4:9.2f} W/cm^2 at x={p[0]:.3f} "
           f"y={p[1]:.3f} z={p[2]:.3f} m ({out.get('peak_region', 'surface')}, "
           f"{'turbulent' if out['peak_turbulent'] else 'laminar'}, running length "
-          f"{out['peak_running_length']:.2f} m)")
+          f"{summary['peak_running_length']:.2f} m)")
     return 0
 
 
@@ -260,6 +271,7 @@ def _database(args, opt, alphas, rho_rng, v_rng, edge, outputs) -> int:
     if args.json:
         _args.print_json(summary)
     else:
-        print(f"wrote {len(db)} rows to {args.database} ({rho.size} densities x {vel.size} "
+        print(f"wrote {len(db)} rows to {args.database}{_args.sidecar_note(args.database)} "
+              f"({rho.size} densities x {vel.size} "
               f"speeds x {len(alphas)} angles)")
     return 0

@@ -48,7 +48,8 @@ def add_parser(subparsers) -> None:
         description="Draw vehicles coloured by Cp at a flight condition, with the freestream, "
                     "lift/drag/resultant vectors, body axes, moment point and CG trim line; "
                     "serve them live on 127.0.0.1 or write one self-contained HTML page.",
-        epilog="A negative angle needs the = form: --alpha=-19.3",
+        epilog="A range or list starting with a negative angle needs the = form: "
+               "--alpha=-25:-15:5 (a plain --alpha -19.3 works)",
     )
     p.add_argument("meshes", metavar="MESH", nargs="+",
                    help="mesh file(s) or built-in vehicle name(s)")
@@ -179,7 +180,7 @@ def run(args: argparse.Namespace) -> int:
                                        max_faces=args.max_faces)
     if args.html:
         for line in summary.messages:
-            print(line)
+            print(_args.no_negative_zero(line))
         size = Path(args.html).stat().st_size
         print(f"aeroshell view: wrote {args.html} ({size / 1e6:.1f} MB, self-contained)")
         return 0
@@ -269,7 +270,7 @@ def _live(views, args, flight=None) -> int:
             live.send(summary.commands)
             live.set_overlay(summary.overlay_html)
             for line in summary.messages:
-                print(line)
+                print(_args.no_negative_zero(line))
             print(f"aeroshell view: serving {live.web_url} (loopback only); Ctrl-C to stop",
                   flush=True)
             live.serve_forever()
