@@ -66,17 +66,17 @@ def test_the_smallest_nose_radius_gives_the_sutton_graves_value(capsys):
     assert out.count("\n") == 1
     # q = k sqrt(rho / R_n) V^3 (Sutton and Graves, Mars constant)
     q = ht.K_SUTTON_GRAVES_MARS * (3e-4 / 1e-3) ** 0.5 * 5000.0 ** 3
-    assert d["stagnation_heat_flux"] == pytest.approx(q, rel=1e-12)
-    assert d["nose_radius"] == 1e-3
+    assert d["stagnation_heat_flux_W_m2"] == pytest.approx(q, rel=1e-12)
+    assert d["nose_radius_m"] == 1e-3
 
 
 def test_the_lowest_density_and_speed_give_finite_tiny_fluxes(capsys):
     rc, out, err = run(capsys, *BASE, "--velocity", "1", "--density", "1e-12", "--json")
     assert rc == 0, err
     d = json.loads(out)
-    assert 0.0 <= d["peak_heat_flux"] < 1e-6
-    assert d["stagnation_heat_flux"] == pytest.approx(
-        ht.sutton_graves_mars(1e-12, 1.0, d["nose_radius"]), rel=1e-12)
+    assert 0.0 <= d["peak_heat_flux_W_m2"] < 1e-6
+    assert d["stagnation_heat_flux_W_m2"] == pytest.approx(
+        ht.sutton_graves_mars(1e-12, 1.0, d["nose_radius_m"]), rel=1e-12)
 
 
 def test_check_result_refuses_non_finite_and_negative_fluxes():
