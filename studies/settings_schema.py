@@ -18,56 +18,19 @@ The ranges are the physical ones the evaluators themselves enforce where they do
 Work estimate (:func:`flights_per_case`): the number of trajectory integrations one case
 costs, for the up-front work limit of :func:`studies.study.check_limits`.
 
-Standard library only (``aeroshell study`` validates a file without loading numpy).
+The generic part (:class:`Setting`, the range text, "did you mean", the check of one value)
+is :mod:`geometry.schema`, shared with the case files. Standard library only (``aeroshell
+study`` validates a file without loading numpy).
 """
 
 from __future__ import annotations
 
-import difflib
 import math
-from dataclasses import dataclass
 
+from geometry.schema import Setting, check_value, is_number, suggestion
 
-@dataclass(frozen=True)
-class Setting:
-    """One setting of an evaluator.
-
-    Attributes
-    ----------
-    kind
-        ``"number"`` (int or float), ``"integer"``, ``"bool"``, ``"string"``, ``"table"``,
-        ``"choice"`` (a string of ``choices``), ``"choice|table"`` (a choice or a table with a
-        ``label``), ``"scalar"`` (any string/number/bool).
-    low, high
-        Closed range of a number or integer (``None``: unbounded on that side).
-    low_open
-        The lower bound is excluded (``> low``).
-    choices
-        The strings a choice takes.
-    unit
-        The unit of a number (text, for the message).
-    """
-
-    kind: str
-    low: float | None = None
-    high: float | None = None
-    low_open: bool = False
-    high_open: bool = False
-    choices: tuple = ()
-    unit: str = ""
-
-    def range_text(self) -> str:
-        if self.kind in ("choice", "choice|table"):
-            extra = " or a table with a label" if self.kind == "choice|table" else ""
-            return "one of " + ", ".join(repr(c) for c in self.choices) + extra
-        if self.kind in ("number", "integer"):
-            lo = "-inf" if self.low is None else f"{self.low:g}"
-            hi = "inf" if self.high is None else f"{self.high:g}"
-            text = (f"{'an integer' if self.kind == 'integer' else 'a number'} in "
-                    f"{'(' if self.low_open else '['}{lo}, {hi}{')' if self.high_open else ']'}")
-            return text + (f" {self.unit}" if self.unit else "")
-        return {"bool": "true or false", "string": "a string", "table": "a table",
-                "scalar": "a string, number or boolean"}[self.kind]
+__all__ = ["SCHEMAS", "Setting", "check_table", "check_value", "flights_per_case",
+           "suggestion"]
 
 
 def _pos(unit: str = "", high: float | None = None) -> Setting:
@@ -136,46 +99,7 @@ SCHEMAS: dict[str, dict[str, Setting]] = {"size": SIZE, "dispersion": DISPERSION
                                           "packaging": PACKAGING}
 
 
-def suggestion(key: str, valid) -> str:
-    """``"; did you mean X?"`` for the closest valid key, or the valid keys."""
-    close = difflib.get_close_matches(key, list(valid), n=1, cutoff=0.6)
-    if close:
-        return f"; did you mean {close[0]}?"
-    return f"; valid: {', '.join(sorted(valid))}"
-
-
-def _is_number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
-def check_value(where: str, s: Setting, v) -> None:
-    """Refuse ``v`` if it is not of the setting's type and range (``where``: the key path)."""
-    ok = True
-    k = s.kind
-    if k == "number" or k == "integer":
-        if not _is_number(v) or not math.isfinite(v) or (k == "integer" and
-                                                         not isinstance(v, int)):
-            ok = False
-        else:
-            if s.low is not None and (v < s.low or (s.low_open and v == s.low)):
-                ok = False
-            if s.high is not None and (v > s.high or (s.high_open and v == s.high)):
-                ok = False
-    elif k == "bool":
-        ok = isinstance(v, bool)
-    elif k == "string":
-        ok = isinstance(v, str) and v.strip() != "" and "\x00" not in v
-    elif k == "table":
-        ok = isinstance(v, dict)
-    elif k == "choice":
-        ok = isinstance(v, str) and v in s.choices
-    elif k == "choice|table":
-        ok = (isinstance(v, str) and v in s.choices) or (
-            isinstance(v, dict) and isinstance(v.get("label"), str))
-    elif k == "scalar":
-        ok = isinstance(v, (str, bool)) or (_is_number(v) and math.isfinite(v))
-    if not ok:
-        raise ValueError(f"{where} must be {s.range_text()}, got {v!r}")
+_is_number = is_number
 
 
 def check_table(where: str, evaluate: str, table: dict, levels: bool = False) -> None:
