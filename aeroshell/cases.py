@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from geometry import shapes
+from aeroshell import case_schema
+from geometry import schema, shapes
 
 #: Shape types a case may name, and how to make them from the TOML parameters.
 SHAPE_TYPES = {
@@ -64,10 +64,9 @@ def load(name_or_path: str) -> Case:
             raise ValueError(f"unknown case {name_or_path!r}; valid cases: {', '.join(valid)}")
         text = (resources.files("aeroshell") / "cases" / f"{name_or_path}.toml").read_text()
         name = name_or_path
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"case {name!r} is not valid TOML: {exc}") from None
+    where = f"case {str(name_or_path)!r}:"
+    data = schema.read_toml(text, where[:-1])
+    case_schema.check_data(where, data)  # every table, key, type and range, before any work
     default_edge = data.get("max_edge")
     vehicles = {}
     for vname, spec in data.get("vehicles", {}).items():

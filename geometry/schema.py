@@ -63,6 +63,8 @@ class Setting:
         ``(min, max)`` number of elements of ``"numbers"``.
     suffixes
         The suffixes a ``"path"`` takes (empty: any).
+    allow_inf
+        ``inf`` is accepted as the top of a range (a Mach table's free-molecular end).
     """
 
     kind: str
@@ -74,10 +76,15 @@ class Setting:
     unit: str = ""
     length: tuple = (1, 1000)
     suffixes: tuple = ()
+    allow_inf: bool = False
 
     def _number_text(self, integer: bool = False) -> str:
-        lo = "-inf" if self.low is None else f"{self.low:g}"
-        hi = "inf" if self.high is None else f"{self.high:g}"
+        def fmt(x):
+            return str(int(x)) if integer and abs(x) < 1e16 else f"{x:g}"
+
+        lo = "-inf" if self.low is None else fmt(self.low)
+        hi = "inf" if self.high is None else fmt(self.high)
+        hi += " (or inf)" if self.allow_inf and self.high is not None else ""
         text = (f"{'an integer' if integer else 'a number'} in "
                 f"{'(' if self.low_open else '['}{lo}, {hi}{')' if self.high_open else ']'}")
         return text + (f" {self.unit}" if self.unit else "")
@@ -90,7 +97,7 @@ class Setting:
         if k == "numbers":
             lo, hi = self.length
             n = f"{lo}" if lo == hi else f"{lo} to {hi}"
-            return f"a list of {n} numbers, each {self._number_text()[2:]}"
+            return f"a list of {n} numbers, each {self._number_text().removeprefix('a number ')}"
         if k == "path":
             ends = (" ending in " + " or ".join(self.suffixes)) if self.suffixes else ""
             return f"a file name{ends}"
@@ -117,8 +124,10 @@ def is_number(v) -> bool:
 
 
 def _in_range(s: Setting, v) -> bool:
-    if not is_number(v) or not math.isfinite(v):
+    if not is_number(v) or math.isnan(v):
         return False
+    if math.isinf(v):
+        return s.allow_inf and v > 0
     if s.low is not None and (v < s.low or (s.low_open and v == s.low)):
         return False
     return not (s.high is not None and (v > s.high or (s.high_open and v == s.high)))
@@ -197,6 +206,10 @@ def _name(path: str) -> str:
     return f"[{path}]" if path else "the file"
 
 
+def _prefix(path: str) -> str:
+    return f"[{path}] " if path else ""
+
+
 def check_tree(where: str, data, schema: Table, path: str = "") -> None:
     """Check a parsed TOML table against ``schema``.
 
@@ -238,7 +251,7 @@ def check_tree(where: str, data, schema: Table, path: str = "") -> None:
                          if isinstance(s, Table | Tables)] or list(keys)
                 hint = suggestion(f"[{inner}]", valid)
             else:
-                text = f"{_name(path)} {key}: unknown key"
+                text = f"{_prefix(path)}{key}: unknown key"
                 hint = suggestion(key, keys)
             if schema.variant is not None and key in _all_variant_keys(schema):
                 hint = (f"; {schema.variant} = {data.get(schema.variant, schema.default)!r} "
@@ -246,17 +259,17 @@ def check_tree(where: str, data, schema: Table, path: str = "") -> None:
             raise ValueError(f"{where} {text}{hint}")
         if isinstance(sub, Table):
             if not isinstance(value, dict):
-                raise ValueError(f"{where} {_name(path)} {key} must be a table [{inner}], got "
+                raise ValueError(f"{where} {_prefix(path)}{key} must be a table [{inner}], got "
                                  f"{short(value)}")
             check_tree(where, value, sub, inner)
         elif isinstance(sub, Tables):
             if not isinstance(value, list) or not all(isinstance(c, dict) for c in value):
-                raise ValueError(f"{where} {_name(path)} {key} must be an array of tables "
+                raise ValueError(f"{where} {_prefix(path)}{key} must be an array of tables "
                                  f"[[{inner}]], got {short(value)}")
             for i, item in enumerate(value):
                 check_tree(where, item, sub.table, f"{inner}[{i}]")
         else:
-            check_value(f"{where} {_name(path)} {key}", sub, value)
+            check_value(f"{where} {_prefix(path)}{key}", sub, value)
     for key in schema.required:
         if key not in data:
             sub = keys[key]

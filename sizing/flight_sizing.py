@@ -31,13 +31,13 @@ import dataclasses
 import functools
 import math
 import time
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from geometry import validate
+from geometry import schema, validate
+from sizing import case_schema
 from sizing import constraints as cs
 from sizing import ledger as lg
 from sizing import mass_models as mm
@@ -96,16 +96,21 @@ def _read(name_or_path) -> tuple[dict, str]:
     from trajectory import flight_case
 
     p = Path(str(name_or_path))
+    where = f"case {str(name_or_path)!r}:"
     if p.suffix == ".toml":
         if not p.is_file():
             raise ValueError(f"case file {str(p)!r} does not exist or is not a file")
-        return tomllib.loads(p.read_text()), p.stem
-    valid = flight_case.names()
-    if str(name_or_path) not in valid:
-        raise ValueError(f"unknown case {str(name_or_path)!r}; valid cases: {', '.join(valid)} "
-                         "(or a .toml file)")
-    return tomllib.loads((flight_case.CASES_DIR / f"{name_or_path}.toml").read_text()), str(
-        name_or_path)
+        text, name = p.read_text(), p.stem
+    else:
+        valid = flight_case.names()
+        if str(name_or_path) not in valid:
+            raise ValueError(f"unknown case {str(name_or_path)!r}; valid cases: "
+                             f"{', '.join(valid)} (or a .toml file)")
+        text = (flight_case.CASES_DIR / f"{name_or_path}.toml").read_text()
+        name = str(name_or_path)
+    data = schema.read_toml(text, where[:-1])
+    case_schema.check(where, data)  # [sizing], [optimisation]: keys, types, ranges
+    return data, name
 
 
 def sized_flight(name_or_path):
@@ -118,10 +123,7 @@ def sized_flight(name_or_path):
     if (p.suffix == ".toml" and not p.is_file()) or (
             p.suffix != ".toml" and str(name_or_path) not in flight_case.names()):
         return None
-    try:
-        data, _ = _read(name_or_path)
-    except tomllib.TOMLDecodeError:
-        return None
+    data, _ = _read(name_or_path)  # a file that is not TOML or fails the schema: one line
     if "sizing" not in data:
         return None
     problem = load(name_or_path)

@@ -313,10 +313,9 @@ def _data(name_or_path: str) -> dict:
             raise ValueError(f"unknown study {name_or_path!r}; built-in studies: "
                              f"{', '.join(valid)} (or give a .toml file)")
         text = (resources.files("studies") / "builtin" / f"{name_or_path}.toml").read_text()
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"study {str(name_or_path)!r} is not valid TOML: {exc}") from None
+    from geometry.schema import read_toml
+
+    return read_toml(text, f"study {str(name_or_path)!r}")  # a syntax error or deep nesting
 
 
 def _apply_reading(name_or_path, data: dict, reading: str, fixed: dict) -> None:

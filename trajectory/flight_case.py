@@ -13,8 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
-from geometry import shapes, validate
-from trajectory import aerodynamics, atmosphere, datum, decelerators, descent, heating, planet
+from geometry import schema, shapes, validate
+from trajectory import (aerodynamics, atmosphere, datum, decelerators, descent, flight_schema,
+                        heating, planet)
 from trajectory.fly import BankProfile, EntryState, FlightConfig
 
 CASES_DIR = Path(__file__).resolve().parents[1] / "aeroshell" / "cases"
@@ -31,7 +32,7 @@ def names() -> list[str]:
         try:
             if "flight" in tomllib.loads(p.read_text()):
                 out.append(p.stem)
-        except tomllib.TOMLDecodeError:
+        except (tomllib.TOMLDecodeError, RecursionError):
             continue
     return out
 
@@ -51,12 +52,11 @@ def load(name_or_path) -> FlightConfig:
                              f"{', '.join(valid)} (or a .toml file)")
         name, base = str(name_or_path), CASES_DIR
         text = (CASES_DIR / f"{name}.toml").read_text()
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"case {name!r} is not valid TOML: {exc}") from None
+    where = f"case {str(name_or_path)!r}:"
+    data = schema.read_toml(text, where[:-1])
     if "flight" not in data:
         raise ValueError(f"case {name!r} has no [flight] table")
+    flight_schema.check(where, data["flight"])  # every key, type and range, before any work
     return from_dict(data["flight"], name, base)
 
 

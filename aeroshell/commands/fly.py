@@ -52,7 +52,12 @@ def run(args) -> int:
     # every option is checked, and the outputs planned, before the flight
     case = _args.path_text(args.case, "CASE")
     dt = None if args.dt is None else validate.in_range("--dt", args.dt, *DT_RANGE, "s")
-    outputs = plan_outputs(args, inputs=[case],
+    # the case file is checked whole (tables, keys, types, ranges: one line naming the file)
+    # and the files it names are inputs too: no output replaces them
+    from aeroshell import case_schema
+
+    checked = case_schema.check_case(case)
+    outputs = plan_outputs(args, inputs=[case, *checked.inputs],
                            suffixes={"--output": (".parquet", ".csv")})
     from sizing import flight_sizing
     from trajectory import fly, result

@@ -58,7 +58,11 @@ def run(args) -> int:
         value = getattr(args, opt[2:])
         if value is not None:
             validate.integer(opt, value, lo, hi)
-    outputs = plan_outputs(args, inputs=[case])
+    # the case file is checked whole, and the files it names are inputs too
+    from aeroshell import case_schema
+
+    checked = case_schema.check_case(case)
+    outputs = plan_outputs(args, inputs=[case, *checked.inputs])
 
     from sizing import flight_sizing as fs
     from sizing import optimise as op

@@ -105,9 +105,12 @@ def run(args) -> int:
     # before anything is expanded, imported or stored
     study.check_limits(s, where=f"study {name!r}")
     study.check_case_ids(s, where=f"study {name!r}:")
+    # the case files its cases read are checked whole, and with the files they name are inputs
+    from aeroshell import case_schema
+
+    inputs += case_schema.check_study_cases(s, f"study {name!r}:")
     folder = Path(args.out) if args.out is not None else Path("runs") / s.name
-    if args.out is None:
-        plan_outputs(folders={"--out": folder}, inputs=inputs)
+    plan_outputs(folders={"--out": folder}, inputs=inputs)
     folder.parent.mkdir(parents=True, exist_ok=True)  # the store makes the folder itself
     opts = {"scheduler": scheduler} if kind == "dask" else {}
     ex = executors.get(kind, workers, **opts)

@@ -1,0 +1,142 @@
+"""The schema of a whole case file (``aeroshell/cases/*.toml`` and a user's case TOML), and
+its check before any work (docs/trajectory.md and docs/sizing.md, "Case files").
+
+The top level takes ``description``, ``max_edge`` (m, the meshes' default resolution),
+``[vehicles.NAME]`` (a shape type and its parameters, ``alpha_trim_deg``, ``max_edge``; an
+``IADVehicle``'s rigid ``body``), ``[flight]`` (:mod:`trajectory.flight_schema`),
+``[sizing]`` and ``[optimisation]`` (:mod:`sizing.case_schema`). An unknown table or key is
+one line with a "did you mean" (``[optimization]`` -> ``[optimisation]``), a wrong type or a
+value out of its physical range one line naming the file, the key path and the range::
+
+    aeroshell: error: case 'x.toml': [flight.entry] altitude must be a number in (0, 1e+06] m, got 1e+300
+
+:func:`check_case` also returns the files the case names (an atmosphere ``.csv``, a heating
+``database``, a ``crew_limit_file``): the commands make them inputs, so no output replaces them.
+
+Standard library only (``fly``, ``size``, ``study`` validate a case without numpy).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+from geometry.schema import Setting, Table, check_tree, read_toml
+from sizing import case_schema as ssch
+from trajectory import flight_schema as fsch
+
+#: The shapes a ``[vehicles.NAME]`` table may name (aeroshell.cases.SHAPE_TYPES), and their
+#: parameters (geometry.shapes; the ranges are the shapes' own).
+VEHICLE_SHAPES = {
+    **fsch.SHAPE_PARAMS,
+    "TensionCone": {"diameter": fsch.LENGTH, "attach_radius": fsch.LENGTH,
+                    "attach_x": Setting("number", -1e4, 1e4, unit="m"),
+                    "attach_angle_deg": fsch.CONE_ANGLE, "rim_angle_deg": fsch.CONE_ANGLE,
+                    "torus_minor_ratio": Setting("number", 0.0, 0.2, low_open=True,
+                                                 high_open=True),
+                    "shell_thickness": fsch.LENGTH},
+    "IADVehicle": {"body": fsch.SHAPE, "iad_diameter": fsch.LENGTH,
+                   "attach_angle_deg": fsch.CONE_ANGLE, "rim_angle_deg": fsch.CONE_ANGLE,
+                   "torus_minor_ratio": Setting("number", 0.0, 0.2, low_open=True,
+                                                high_open=True),
+                   "shell_thickness": fsch.LENGTH},
+}
+
+VEHICLE = fsch.shape_table(VEHICLE_SHAPES, extra={
+    "alpha_trim_deg": fsch.ALPHA, "max_edge": fsch.LENGTH})
+
+CASE = Table({
+    "description": Setting("string"),
+    "max_edge": fsch.LENGTH,
+    "vehicles": Table(keys={}, values=VEHICLE),
+    "flight": fsch.FLIGHT,
+    "sizing": ssch.SIZING,
+    "optimisation": ssch.OPTIMISATION,
+})
+
+
+@dataclass(frozen=True)
+class CheckedCase:
+    """A case file that passed :func:`check_case`: its text parsed, and the files it reads
+    (itself first)."""
+
+    where: str
+    data: dict
+    inputs: list = field(default_factory=list)
+
+
+def check_data(where: str, data: dict, base: Path = Path(".")) -> list[Path]:
+    """Check a parsed case; the files it names (relative ones resolved against ``base``, the
+    case file's folder, as the flight reads them)."""
+    check_tree(where, data, CASE)
+    inputs: list[Path] = []
+    if "flight" in data:
+        fsch.check(where, data["flight"])
+        inputs += fsch.named_inputs(data["flight"], base)
+    ssch.check(where, data)
+    inputs += ssch.named_inputs(data)
+    return inputs
+
+
+def _builtin(name: str) -> Path | None:
+    p = Path(str(resources.files("aeroshell") / "cases" / f"{name}.toml"))
+    return p if p.is_file() else None
+
+
+def check_case(name_or_path: str) -> CheckedCase:
+    """Read and check a case by built-in name or ``.toml`` path, before any work.
+
+    A name that is neither is left to the command's loader (its message lists the valid
+    cases): nothing is checked and no input is returned.
+
+    Raises
+    ------
+    ValueError
+        One line: ``case 'FILE': [table] key must be ..., got ...`` (or not valid TOML, or
+        an unknown table or key with a suggestion).
+    """
+    text = str(name_or_path)
+    where = f"case {text!r}:"
+    p = Path(text)
+    if p.suffix == ".toml" and p.is_file():
+        path = p
+    else:
+        path = _builtin(text) if p.suffix != ".toml" and "/" not in text else None
+        if path is None:
+            return CheckedCase(where, {}, [])
+    data = read_toml(path.read_text(), where[:-1])
+    inputs = check_data(where, data, path.parent)
+    return CheckedCase(where, data, [path, *inputs])
+
+
+def check_study_cases(study, where: str) -> list[Path]:
+    """Check every case file a study's ``size``/``dispersion`` cases read (its ``case``
+    settings, or the ``vehicle``'s trade case), before any case runs; the files they read.
+
+    Parameters
+    ----------
+    study
+        A loaded :class:`studies.study.Study`.
+    where
+        The study for the message, e.g. ``"study 's.toml':"``.
+    """
+    if study.evaluate not in ("size", "dispersion"):
+        return []
+    from studies import sizing_cases
+
+    names: list = []
+    for table in (study.fixed, *study.cases):
+        names += [table[k] for k in ("case",) if k in table]
+        if "case" not in table and isinstance(table.get("vehicle"), str):
+            names.append(sizing_cases.VEHICLES.get(table["vehicle"]))
+    names += list(study.factors.get("case", []))
+    names += [sizing_cases.VEHICLES.get(v) for v in study.factors.get("vehicle", [])
+              if isinstance(v, str)]
+    inputs: list[Path] = []
+    for name in dict.fromkeys(n for n in names if isinstance(n, str)):
+        try:
+            inputs += check_case(sizing_cases.case_path(name)).inputs
+        except ValueError as exc:
+            raise ValueError(f"{where} {exc}") from None
+    return inputs
