@@ -136,7 +136,15 @@ def check_study_cases(study, where: str) -> list[Path]:
     inputs: list[Path] = []
     for name in dict.fromkeys(n for n in names if isinstance(n, str)):
         try:
-            inputs += check_case(sizing_cases.case_path(name)).inputs
+            checked = check_case(sizing_cases.case_path(name))
         except ValueError as exc:
             raise ValueError(f"{where} {exc}") from None
+        if not checked.inputs:  # neither a file nor a built-in: every case would fail
+            own = sorted(p.stem for p in Path(str(resources.files("studies") / "cases"))
+                         .glob("*.toml"))
+            flights = sorted(p.stem for p in Path(str(resources.files("aeroshell") / "cases"))
+                             .glob("*.toml") if p.stem != "baseline")
+            raise ValueError(f"{where} case {name!r} is not a case file or a built-in case; "
+                             f"valid: {', '.join(own + flights)} (or a .toml file)")
+        inputs += checked.inputs
     return inputs

@@ -70,7 +70,10 @@ def load(name_or_path: str) -> Case:
     default_edge = data.get("max_edge")
     vehicles = {}
     for vname, spec in data.get("vehicles", {}).items():
-        vehicles[vname] = _vehicle(vname, dict(spec), default_edge)
+        try:
+            vehicles[vname] = _vehicle(vname, dict(spec), default_edge)
+        except ValueError as exc:  # what only the shape knows (its parts' proportions)
+            raise schema.prefixed(where, exc) from None
     tables = {k: v for k, v in data.items() if isinstance(v, dict) and k != "vehicles"}
     return Case(name=name, description=str(data.get("description", "")), vehicles=vehicles,
                 tables=tables)

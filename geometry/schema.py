@@ -290,3 +290,11 @@ def read_toml(text: str, where: str) -> dict:
         raise ValueError(f"{where} is not valid TOML: {exc}") from None
     except RecursionError:
         raise ValueError(f"{where} is not valid TOML: nested too deeply") from None
+
+
+def prefixed(where: str, exc: ValueError) -> ValueError:
+    """``exc`` as one line that names the file (``where``), unless it names one already."""
+    text = str(exc)
+    if text.startswith(("case '", "study '", where)):
+        return exc
+    return ValueError(f"{where} {text}")

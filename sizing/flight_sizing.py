@@ -185,7 +185,15 @@ def apply(flight, variables, x):
 
 
 def load(name_or_path, k_areas: sf.ScaleFactors | None = None) -> SizingProblem:
-    """A :class:`SizingProblem` from a built-in case name or a case file."""
+    """A :class:`SizingProblem` from a built-in case name or a case file (a bad one: one
+    ``ValueError`` line naming the file)."""
+    try:
+        return _load(name_or_path, k_areas)
+    except ValueError as exc:
+        raise schema.prefixed(f"case {str(name_or_path)!r}:", exc) from None
+
+
+def _load(name_or_path, k_areas: sf.ScaleFactors | None = None) -> SizingProblem:
     from trajectory import decelerators
     from trajectory import fly as tfly
 

@@ -363,6 +363,11 @@ def load(name_or_path: str, quick: bool = False, reading: str | None = None) -> 
         raise ValueError(f"{where} unknown keys {', '.join(unknown)}"
                          f"{suggestion(unknown[0], _KEYS) if len(unknown) == 1 else ''}; "
                          f"valid keys: {', '.join(sorted(_KEYS))}")
+    if not isinstance(data.get("description", ""), str):
+        from geometry.schema import short
+
+        raise ValueError(f"{where} description must be a string, got "
+                         f"{short(data['description'])}")
     evaluate = data.get("evaluate", "")
     _check_evaluate(where, evaluate)
     name = data.get("name", p.stem)

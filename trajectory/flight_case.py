@@ -57,7 +57,10 @@ def load(name_or_path) -> FlightConfig:
     if "flight" not in data:
         raise ValueError(f"case {name!r} has no [flight] table")
     flight_schema.check(where, data["flight"])  # every key, type and range, before any work
-    return from_dict(data["flight"], name, base)
+    try:
+        return from_dict(data["flight"], name, base)
+    except ValueError as exc:  # what only the flight knows (the ground under the entry, ...)
+        raise schema.prefixed(where, exc) from None
 
 
 def _check_keys(where: str, d: dict, allowed: set[str]) -> None:

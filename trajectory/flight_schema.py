@@ -72,8 +72,9 @@ ENTRY = Table({
     "radius": RADIUS,
     "lat_deg": Setting("number", -89.0, 89.0, unit="deg"),  # EntryState: [-89, 89]
     "lon_deg": Setting("number", -360.0, 360.0, unit="deg"),
-    # Mars arrivals are 4-8 km/s; 30 km/s is beyond any Mars transfer (the studies' bound)
-    "speed": Setting("number", 0.0, 3.0e4, low_open=True, unit="m/s"),
+    # Mars arrivals are 4-8 km/s; 30 km/s is beyond any Mars transfer (the studies' bound);
+    # below 1 m/s nothing enters (a body dropped from 125 km falls at ~800 m/s)
+    "speed": Setting("number", 1.0, 3.0e4, unit="m/s"),
     "fpa_deg": Setting("number", -90.0, 90.0, low_open=True, high_open=True, unit="deg"),
     "heading_deg": Setting("number", -360.0, 360.0, unit="deg"),
     "frame": Setting("choice", choices=("inertial", "relative")),
@@ -81,12 +82,13 @@ ENTRY = Table({
 
 AERO = Table({
     "model": Setting("choice", choices=("constant", "pathfinder-flight", "panel")),
-    "cd": Setting("number", 0.0, 10.0, low_open=True),
+    # blunt bodies 1-2, slender 0.3-1; below 1e-3 is no entry vehicle's drag
+    "cd": Setting("number", 1e-3, 10.0),
     # lift: entry vehicles fly L/D < 1; |L/D| and |CL| of 10 refuse nonsense only
     "ld": Setting("number", -10.0, 10.0),
     "cl": Setting("number", -10.0, 10.0),
-    # a 50 m IAD is ~2000 m^2; 1e6 m^2 (a 1.1 km disk) is nonsense
-    "area": Setting("number", 0.0, 1.0e6, low_open=True, unit="m^2"),
+    # a 50 m IAD is ~2000 m^2; 1e6 m^2 (a 1.1 km disk) is nonsense, and so is below 1 cm^2
+    "area": Setting("number", 1e-4, 1.0e6, unit="m^2"),
     "ref_length": LENGTH,
     "shape": SHAPE,
     "alpha_deg": ALPHA,
@@ -116,8 +118,8 @@ BANK = Table({
 })
 
 #: A decelerator's diameter: the largest flown parachute is ~30 m, the paper's largest IAD
-#: 50 m; 1 km refuses nonsense (the issue's 1e300 m overflowed the area).
-DIAMETER = Setting("number", 0.0, 1.0e3, low_open=True, unit="m")
+#: 50 m; 1 km refuses nonsense (the issue's 1e300 m overflowed the area), and so does 1 cm.
+DIAMETER = Setting("number", 0.01, 1.0e3, unit="m")
 
 DECELERATOR = Table(
     keys={}, variant="type",
@@ -172,8 +174,9 @@ FLIGHT = Table({
     "ground_altitude": Setting("number", -5.0e4, 5.0e4, unit="m"),
     "dt": Setting("number", 1e-3, 5.0, unit="s"),  # FlightConfig
     "t_max": TIME,
-    # 1e4 t: the studies' entry-mass bound (the paper's design space is 20-100 t)
-    "mass": Setting("number", 0.0, 1.0e7, low_open=True, unit="kg"),
+    # 1e4 t: the studies' entry-mass bound (the paper's design space is 20-100 t); 0.1 kg is
+    # an order of magnitude below the lightest Mars entry probe (Deep Space 2, 2.4 kg)
+    "mass": Setting("number", 0.1, 1.0e7, unit="kg"),
     "entry": ENTRY, "aero": AERO, "heating": HEATING, "bank": BANK,
     "decelerator": DECELERATOR, "descent": DESCENT, "site": SITE,
     "skip_altitude": Setting("number", 0.0, ALTITUDE_MAX, low_open=True, unit="m"),

@@ -1,6 +1,6 @@
 """``aeroshell fly``: fly an entry vehicle from the entry interface to touchdown.
 
-``aeroshell fly CASE [--json] [-o run.parquet] [--plot DIR] [--dt S]``
+``aeroshell fly CASE [--json] [-o run.parquet] [--plot DIR] [--dt S] [--check]``
 
 ``CASE`` is a built-in flight case (``pathfinder``, ``msl``, ``human``) or a TOML file with a
 ``[flight]`` table (docs/trajectory.md). Prints the summary: peak deceleration and when, peak
@@ -16,6 +16,9 @@ folder. A flight that skips out, hits the ground early or
 cannot stop is a result (``feasible: false`` and a reason), not an error. A case with a
 ``[sizing]`` table (``msl``, ``human``) flies as ``aeroshell size`` flies it: each subsystem
 leaves the vehicle when it is jettisoned (size as you fly; the summary's ``jettisons``).
+The case file is checked whole before any work (docs/trajectory.md, "Case files"): an unknown
+table or key, a wrong type or a value out of range is one line naming the file, the key path and
+the valid range; ``--check`` stops there (after reading the case as the flight would).
 """
 
 from __future__ import annotations
@@ -34,6 +37,9 @@ def add_parser(subparsers) -> None:
                    help="folder for the PNG plots")
     p.add_argument("--dt", type=float, default=None, help="time step of the entry, s")
     p.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    p.add_argument("--check", action="store_true",
+                   help="check the case file (every table, key, type and range) and read it "
+                        "as the flight would, then exit: nothing flown, nothing written")
     p.set_defaults(run=run)
 
 
@@ -59,6 +65,8 @@ def run(args) -> int:
     checked = case_schema.check_case(case)
     outputs = plan_outputs(args, inputs=[case, *checked.inputs],
                            suffixes={"--output": (".parquet", ".csv")})
+    if args.check:
+        return check_only(case, checked)
     from sizing import flight_sizing
     from trajectory import fly, result
 
@@ -77,6 +85,25 @@ def run(args) -> int:
         print(json.dumps(s, allow_nan=False))
         return 0
     print(_format(s, args))
+    return 0
+
+
+def check_only(case: str, checked) -> int:
+    """``--check``: the case file passed its schema (``checked``); read every part of it as
+    the commands would (its vehicles' shapes, its flight, its sizing problem), fly nothing and
+    write nothing. Exit status 0 and one line, or a one-line error (exit 2)."""
+    from aeroshell import cases
+    from sizing import flight_sizing
+
+    parts = []
+    if checked.data.get("vehicles"):
+        parts.append(f"{len(cases.load(case).vehicles)} vehicles")
+    if "flight" in checked.data or not checked.data:  # a name the loader resolves (or not)
+        problem = flight_sizing.load(case)
+        parts.append(f"a flight of {problem.flight.mass:g} kg")
+        if "sizing" in checked.data or "optimisation" in checked.data:
+            parts.append(f"{len(problem.variables)} design variables")
+    print(f"case {case!r}: valid ({', '.join(parts) or 'no vehicles, no flight'})")
     return 0
 
 

@@ -1,6 +1,7 @@
 """``aeroshell size``: size as you fly and maximise the payload of a case (the paper's III.D).
 
-``aeroshell size CASE [--generations N --population N --seed S --workers N] [--json] [-o DIR]``
+``aeroshell size CASE [--generations N --population N --seed S --workers N] [--json] [-o DIR]
+[--check]``
 
 ``CASE`` is a built-in case (``msl``, ``human``) or a TOML file with ``[flight]``,
 ``[sizing]`` and ``[optimisation]`` tables (docs/sizing.md). A genetic algorithm (pymoo) varies
@@ -13,7 +14,8 @@ Tables 4 and 6. A case with no feasible design says so and names the binding con
 by table row, keys ``heatshield``, ``backshell``, ``payload``, ...), ``design``,
 ``constraints``, ``feasible``, ``binding``, ``convergence``, ``k_factors``. ``-o DIR`` writes
 ``trajectory.parquet``, ``ledger.csv``, ``breakdown.csv``, ``convergence.csv`` and
-``convergence.png`` into a folder.
+``convergence.png`` into a folder. The case file is checked whole before any work
+(docs/sizing.md, "Case files"); ``--check`` stops after reading the sizing problem.
 """
 
 from __future__ import annotations
@@ -36,6 +38,9 @@ def add_parser(subparsers) -> None:
                    help="folder for the trajectory, ledger and convergence plot")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--check", action="store_true",
+                   help="check the case file and read its sizing problem, then exit: nothing "
+                        "flown, nothing written")
     p.set_defaults(run=run)
 
 
@@ -63,6 +68,10 @@ def run(args) -> int:
 
     checked = case_schema.check_case(case)
     outputs = plan_outputs(args, inputs=[case, *checked.inputs])
+    if args.check:
+        from aeroshell.commands.fly import check_only
+
+        return check_only(case, checked)
 
     from sizing import flight_sizing as fs
     from sizing import optimise as op

@@ -2,7 +2,7 @@
 
 ``aeroshell study NAME|FILE.toml [-o DIR] [--workers N] [--executor serial|joblib|dask]
 [--scheduler tcp://HOST:8786] [--quick] [--reading NAME] [--retry-failed] [--restart]
-[--allow-custom-evaluator] [--json]``
+[--allow-custom-evaluator] [--json] [--check]``
 
 Cases are appended to ``DIR/results.sqlite`` as each finishes; rerunning on the same folder
 computes only the missing cases (``--retry-failed`` re-runs the failed ones). The store
@@ -52,6 +52,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--allow-custom-evaluator", action="store_true",
                    help="allow evaluate = 'module:function' (imports and runs that code)")
     p.add_argument("--json", action="store_true", help="print the run summary as JSON")
+    p.add_argument("--check", action="store_true",
+                   help="check the study file, its limits and the case files it reads, then "
+                        "exit: nothing run, nothing written")
     p.set_defaults(run=run)
 
 
@@ -111,6 +114,9 @@ def run(args) -> int:
     inputs += case_schema.check_study_cases(s, f"study {name!r}:")
     folder = Path(args.out) if args.out is not None else Path("runs") / s.name
     plan_outputs(folders={"--out": folder}, inputs=inputs)
+    if args.check:
+        print(f"study {name!r}: valid ({s.name}, evaluate {s.evaluate!r})")
+        return 0
     folder.parent.mkdir(parents=True, exist_ok=True)  # the store makes the folder itself
     opts = {"scheduler": scheduler} if kind == "dask" else {}
     ex = executors.get(kind, workers, **opts)

@@ -87,7 +87,7 @@ GOOD = dict(mass=2000.0, atm="pathfinder", alt=125e3, mach="[30, 25, 20, 15, 10,
 
 @pytest.mark.parametrize("change, message", [
     ({"alt": -100.0}, "[flight.entry] altitude must be a number in (0, 1e+06] m, got -100.0"),
-    ({"mass": -5.0}, "[flight] mass must be a number in (0, 1e+07] kg, got -5.0"),
+    ({"mass": -5.0}, "[flight] mass must be a number in [0.1, 1e+07] kg, got -5.0"),
     ({"mach": "[30, 20, 10, 5, 2]"}, "[flight.bank] mach must be a list of 8 numbers"),
     ({"atm": "atm.csv"}, "strictly monotonic"),
 ])
