@@ -84,9 +84,13 @@ class Setting:
 
         lo = "-inf" if self.low is None else fmt(self.low)
         hi = "inf" if self.high is None else fmt(self.high)
-        hi += " (or inf)" if self.allow_inf and self.high is not None else ""
-        text = (f"{'an integer' if integer else 'a number'} in "
-                f"{'(' if self.low_open else '['}{lo}, {hi}{')' if self.high_open else ']'}")
+        if self.low is None and self.high is None:
+            text = f"{'an integer' if integer else 'a finite number'}"
+        else:
+            text = (f"{'an integer' if integer else 'a number'} in "
+                    f"{'(' if self.low_open else '['}{lo}, {hi}"
+                    f"{')' if self.high_open else ']'}")
+        text += " (or inf)" if self.allow_inf and self.high is not None else ""
         return text + (f" {self.unit}" if self.unit else "")
 
     def _one_text(self, k: str) -> str:
