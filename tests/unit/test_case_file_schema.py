@@ -192,3 +192,16 @@ def test_the_library_loaders_refuse_with_the_same_line(tmp_path):
     with pytest.raises(ValueError, match=r"^case .*entry altitude 10 m is below the ground"):
         flight_case.load(path)
     assert tomllib.loads(MSL)["flight"]["entry"]["altitude"] == 125e3
+
+
+def test_the_docs_hold_the_schema_tables():
+    """docs/trajectory.md and docs/sizing.md list every key as the schema has it."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("case_schema_table",
+                                                  ROOT / "docs" / "case_schema_table.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    for kind, doc in (("flight", "trajectory.md"), ("case", "trajectory.md"),
+                      ("sizing", "sizing.md")):
+        assert mod.table(kind) in (ROOT / "docs" / doc).read_text(), (kind, doc)
