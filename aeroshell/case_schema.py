@@ -8,7 +8,10 @@ The top level takes ``description``, ``max_edge`` (m, the meshes' default resolu
 one line with a "did you mean" (``[optimization]`` -> ``[optimisation]``), a wrong type or a
 value out of its physical range one line naming the file, the key path and the range::
 
-    aeroshell: error: case 'x.toml': [flight.entry] altitude must be a number in (0, 1e+06] m, got 1e+300
+    aeroshell: error: case 'x.toml': [flight.entry] altitude must be a number in
+    (0, 1e+06] m, got 1e+300
+
+(one line on the terminal).
 
 :func:`check_case` also returns the files the case names (an atmosphere ``.csv``, a heating
 ``database``, a ``crew_limit_file``): the commands make them inputs, so no output replaces them.

@@ -60,10 +60,11 @@ def table(kind: str) -> str:
     elif kind == "sizing":
         rows += _rows("sizing", scs.SIZING)
         rows += _rows("optimisation", scs.OPTIMISATION)
+        fpa = fsch.ENTRY.keys["fpa_deg"].range_text()
         rows[-1] = (f"| `[optimisation.variables]` | any key (a dotted path into the flight) | "
                     f"`[lower, upper]`, lower < upper, within the range of the `[flight]` key "
-                    f"the path names (e.g. `entry.fpa_deg`: {fsch.ENTRY.keys['fpa_deg'].range_text()}"
-                    f"); a path it does not name: {scs.ANY_BOUNDS.range_text()} |")
+                    f"the path names (e.g. `entry.fpa_deg`: {fpa}); a path it does not name: "
+                    f"{scs.ANY_BOUNDS.range_text()} |")
     elif kind == "case":
         top = Table({k: v for k, v in acs.CASE.keys.items() if isinstance(v, Setting)})
         rows += [r.replace("`[]`", "top level") for r in _rows("", top)]

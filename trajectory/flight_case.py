@@ -14,8 +14,16 @@ from pathlib import Path
 import numpy as np
 
 from geometry import schema, shapes, validate
-from trajectory import (aerodynamics, atmosphere, datum, decelerators, descent, flight_schema,
-                        heating, planet)
+from trajectory import (
+    aerodynamics,
+    atmosphere,
+    datum,
+    decelerators,
+    descent,
+    flight_schema,
+    heating,
+    planet,
+)
 from trajectory.fly import BankProfile, EntryState, FlightConfig
 
 CASES_DIR = Path(__file__).resolve().parents[1] / "aeroshell" / "cases"
