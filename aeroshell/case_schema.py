@@ -59,27 +59,40 @@ CASE = Table({
 })
 
 
+class NamedInput(str):
+    """A path a case file names, with why it is an input (for the output-is-an-input
+    message of :func:`aeroshell.commands._outputs.plan_outputs`)."""
+
+    why: str
+
+    def __new__(cls, path, why: str) -> NamedInput:
+        s = super().__new__(cls, str(path))
+        s.why = why
+        return s
+
+
 @dataclass(frozen=True)
 class CheckedCase:
     """A case file that passed :func:`check_case`: its text parsed, and the files it reads
-    (itself first)."""
+    (itself first), and the files it names with the key that names each."""
 
     where: str
     data: dict
     inputs: list = field(default_factory=list)
+    named: list = field(default_factory=list)
 
 
-def check_data(where: str, data: dict, base: Path = Path(".")) -> list[Path]:
+def check_data(where: str, data: dict, base: Path = Path(".")) -> list[tuple[Path, str]]:
     """Check a parsed case; the files it names (relative ones resolved against ``base``, the
-    case file's folder, as the flight reads them)."""
+    case file's folder, as the flight reads them), each with the key that names it."""
     check_tree(where, data, CASE)
-    inputs: list[Path] = []
+    named: list[tuple[Path, str]] = []
     if "flight" in data:
         fsch.check(where, data["flight"])
-        inputs += fsch.named_inputs(data["flight"], base)
+        named += fsch.named_inputs(data["flight"], base)
     ssch.check(where, data)
-    inputs += ssch.named_inputs(data)
-    return inputs
+    named += ssch.named_inputs(data)
+    return named
 
 
 def _builtin(name: str) -> Path | None:
@@ -109,8 +122,9 @@ def check_case(name_or_path: str) -> CheckedCase:
         if path is None:
             return CheckedCase(where, {}, [])
     data = read_toml(path.read_text(), where[:-1])
-    inputs = check_data(where, data, path.parent)
-    return CheckedCase(where, data, [path, *inputs])
+    named = check_data(where, data, path.parent)
+    return CheckedCase(where, data, [path, *(p for p, _ in named)],
+                       [NamedInput(p, f"{where[:-1]} names it in {key}") for p, key in named])
 
 
 def check_study_cases(study, where: str) -> list[Path]:
@@ -149,5 +163,5 @@ def check_study_cases(study, where: str) -> list[Path]:
                              .glob("*.toml") if p.stem != "baseline")
             raise ValueError(f"{where} case {name!r} is not a case file or a built-in case; "
                              f"valid: {', '.join(own + flights)} (or a .toml file)")
-        inputs += checked.inputs
+        inputs += [checked.inputs[0], *checked.named]
     return inputs

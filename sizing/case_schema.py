@@ -108,8 +108,9 @@ def check(where: str, data: dict) -> None:
                              f"must exceed lower {bounds[0]:g}, got {short(bounds)}")
 
 
-def named_inputs(data: dict) -> list[Path]:
+def named_inputs(data: dict) -> list[tuple[Path, str]]:
     """The files a (checked) case's ``[sizing]`` names, as :mod:`sizing.constraints` reads
-    them (``crew_limit_file``: relative to the working folder)."""
+    them (``crew_limit_file``: relative to the working folder), each with its key."""
     s = data.get("sizing", {})
-    return [Path(s["crew_limit_file"])] if isinstance(s.get("crew_limit_file"), str) else []
+    f = s.get("crew_limit_file")
+    return [(Path(f), "[sizing] crew_limit_file")] if isinstance(f, str) else []

@@ -202,15 +202,15 @@ def check(where: str, flight) -> None:
         raise ValueError(f"{where} [flight.entry] give altitude or radius, not both")
 
 
-def named_inputs(flight: dict, base: Path) -> list[Path]:
+def named_inputs(flight: dict, base: Path) -> list[tuple[Path, str]]:
     """The files a (checked) ``[flight]`` table names, resolved as the flight reads them
-    (relative to the case file's folder ``base``)."""
+    (relative to the case file's folder ``base``), each with the key that names it."""
     out = []
     atm = flight.get("atmosphere")
     if isinstance(atm, str) and atm not in ("pathfinder", "exponential"):
-        out.append(atm)
+        out.append((atm, "[flight] atmosphere"))
     heat = flight.get("heating", {})
     if isinstance(heat, dict) and isinstance(heat.get("database"), str):
-        out.append(heat["database"])
-    paths = [Path(p) for p in out]
-    return [p if p.is_absolute() else base / p for p in paths]
+        out.append((heat["database"], "[flight.heating] database"))
+    paths = [(Path(p), key) for p, key in out]
+    return [(p if p.is_absolute() else base / p, key) for p, key in paths]

@@ -319,7 +319,9 @@ def plan_outputs(
         The parsed arguments; the outputs are read from :data:`FILE_OUTPUTS` and
         :data:`FOLDER_OUTPUTS` destinations present in it (``None`` values are skipped).
     inputs
-        Paths (or names) the command reads; an output that is one of them is refused.
+        Paths (or names) the command reads; an output that is one of them is refused. An
+        input with a ``why`` attribute (:class:`aeroshell.case_schema.NamedInput`: a file a
+        case names) says it in the message.
     files, folders
         ``{option: path}`` outputs given explicitly (added to those found in ``args``).
     suffixes
@@ -341,9 +343,15 @@ def plan_outputs(
                 ds[opt] = getattr(args, dest)
     fs.update({k: v for k, v in (files or {}).items() if v is not None})
     ds.update({k: v for k, v in (folders or {}).items() if v is not None})
+    # an input may say why it is one (``why``: a file a case names, and the key)
+    whys = {str(i): getattr(i, "why", "") for i in inputs if i is not None}
     in_paths = [Path(str(i)) for i in inputs
                 if i is not None and str(i).strip() and "\x00" not in str(i)]
     in_paths = [p for p in in_paths if _exists(p)]
+
+    def _because(i: Path) -> str:
+        why = whys.get(str(i), "")
+        return f" ({why})" if why else ""
 
     out_files = {opt: _path(opt, v) for opt, v in fs.items()}
     out_folders = {opt: _path(opt, v, "folder") for opt, v in ds.items()}
@@ -369,8 +377,8 @@ def plan_outputs(
     for opt, p in out_files.items():
         for i in in_paths:
             if _same(p, i):
-                raise OutputError(f"{opt} {str(p)!r} is also an input of this command; "
-                                  "write to another file")
+                raise OutputError(f"{opt} {str(p)!r} is also an input of this command"
+                                  f"{_because(i)}; write to another file")
     seen: dict[str, str] = {}
     for opt, p in out_files.items():
         key = os.path.abspath(p)
@@ -380,5 +388,6 @@ def plan_outputs(
     for opt, p in out_folders.items():
         for i in in_paths:
             if _same(p, i):
-                raise OutputError(f"{opt} {str(p)!r} is also an input of this command")
+                raise OutputError(f"{opt} {str(p)!r} is also an input of this command"
+                                  f"{_because(i)}")
     return Outputs(out_files, out_folders)

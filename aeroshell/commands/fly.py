@@ -63,7 +63,7 @@ def run(args) -> int:
     from aeroshell import case_schema
 
     checked = case_schema.check_case(case)
-    outputs = plan_outputs(args, inputs=[case, *checked.inputs],
+    outputs = plan_outputs(args, inputs=[*checked.inputs[:1], case, *checked.named],
                            suffixes={"--output": (".parquet", ".csv")})
     if args.check:
         return check_only(case, checked)

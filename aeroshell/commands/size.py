@@ -67,7 +67,7 @@ def run(args) -> int:
     from aeroshell import case_schema
 
     checked = case_schema.check_case(case)
-    outputs = plan_outputs(args, inputs=[case, *checked.inputs])
+    outputs = plan_outputs(args, inputs=[*checked.inputs[:1], case, *checked.named])
     if args.check:
         from aeroshell.commands.fly import check_only
 

@@ -33,7 +33,8 @@ def test_fly_does_not_overwrite_the_atmosphere_its_case_names(tmp_path, capsys, 
     for out in ("atm.csv", str(tmp_path / "atm.csv"), "./atm.csv"):
         code, _, err = _run(["fly", str(case), "-o", out], capsys)
         assert code == 2 and err.count("\n") == 1
-        assert "is also an input of this command" in err
+        assert ("is also an input of this command (case " in err
+                and "names it in [flight] atmosphere); write to another file" in err), err
         assert (tmp_path / "atm.csv").read_text() == TABLE
 
 
@@ -60,7 +61,7 @@ def test_fly_does_not_overwrite_the_heating_database_its_case_names(tmp_path, ca
     case.write_text(text)
     (tmp_path / "heat.csv").write_text("not a database\n")
     code, _, err = _run(["fly", str(case), "-o", str(tmp_path / "heat.csv")], capsys)
-    assert code == 2 and "also an input" in err
+    assert code == 2 and "names it in [flight.heating] database" in err, err
     assert (tmp_path / "heat.csv").read_text() == "not a database\n"
 
 
