@@ -1,6 +1,6 @@
 """The bad-input promise for files, driven by hypothesis over every leaf of every built-in case
 file and of a small study file: each leaf replaced by nan, inf, -inf, -1, 0, 1e300, 1e-300, a
-string, a boolean, a list or a table and the file run in-process through
+string, a boolean, a list or a table (and each table by all but a table), and the file run in-process through
 ``aeroshell.cli.main`` with the command that reads it whole (``size CASE --check``: schema,
 vehicles, flight and sizing problem read, nothing flown; ``study FILE --check``). The promise:
 exit 0, or exit 2 with one line ``aeroshell: error:`` naming the file and the mutated key; no
@@ -70,6 +70,14 @@ def _leaves(d, path=()):
             yield (*path, k)
 
 
+def _tables(d, path=()):
+    """Key paths of every table (``[flight.entry]`` given a number, a list, ...)."""
+    for k, v in d.items():
+        if isinstance(v, dict):
+            yield (*path, k)
+            yield from _tables(v, (*path, k))
+
+
 def _set(d, path, value):
     out = copy.deepcopy(d)
     t = out
@@ -128,12 +136,11 @@ def dump(d: dict) -> str:
 
 def _triples():
     out = []
-    for f in CASE_FILES:
-        data = tomllib.loads(f.read_text())
-        out += [("case", f.name, data, p, m) for p in _leaves(data)
-                for m in range(len(MUTATIONS))]
-    data = tomllib.loads(STUDY)
-    out += [("study", "s.toml", data, p, m) for p in _leaves(data) for m in range(len(MUTATIONS))]
+    not_tables = [m for m, v in enumerate(MUTATIONS) if not isinstance(v, dict)]
+    files = [("case", f.name, tomllib.loads(f.read_text())) for f in CASE_FILES]
+    for kind, name, data in [*files, ("study", "s.toml", tomllib.loads(STUDY))]:
+        out += [(kind, name, data, p, m) for p in _leaves(data) for m in range(len(MUTATIONS))]
+        out += [(kind, name, data, p, m) for p in _tables(data) for m in not_tables]
     return out
 
 
@@ -176,7 +183,7 @@ def test_a_mutated_file_leaf_keeps_the_promise(tmp_path_factory, monkeypatch, ca
 
 
 def test_every_leaf_is_mutated():
-    """The fuzz reaches every leaf of every built-in case file and of the study file."""
+    """The fuzz reaches every leaf and table of every built-in case file and of the study."""
     files = {name for _, name, *_ in TRIPLES}
     assert files == {f.name for f in CASE_FILES} | {"s.toml"}
     paths = {(name, p) for _, name, _, p, _ in TRIPLES}
@@ -186,6 +193,8 @@ def test_every_leaf_is_mutated():
         assert ("msl.toml", leaf) in paths
     assert ("baseline.toml", ("vehicles", "ellipsled_10x30", "nose_fineness")) in paths
     assert ("s.toml", ("cases", 0, "fpa_deg")) in paths
+    assert ("msl.toml", ("flight", "entry")) in paths  # a table given a number, a list, ...
+    assert ("s.toml", ("fixed",)) in paths
 
 
 @pytest.mark.slow
