@@ -1,10 +1,10 @@
 """The bad-input promise for files, driven by hypothesis over every leaf of every built-in case
 file and of a small study file: each leaf replaced by nan, inf, -inf, -1, 0, 1e300, 1e-300, a
-string, a boolean, a list or a table (and each table by all but a table), and the file run in-process through
-``aeroshell.cli.main`` with the command that reads it whole (``size CASE --check``: schema,
-vehicles, flight and sizing problem read, nothing flown; ``study FILE --check``). The promise:
-exit 0, or exit 2 with one line ``aeroshell: error:`` naming the file and the mutated key; no
-traceback; nothing written.
+string, a boolean, a list or a table (and each table by all but a table), and the file run
+in-process through ``aeroshell.cli.main`` with the command that reads it whole
+(``size CASE --check``: schema, vehicles, flight and sizing problem read, nothing flown;
+``study FILE --check``). The promise: exit 0, or exit 2 with one line ``aeroshell: error:``
+naming the file and the mutated key; no traceback; nothing written.
 
 The fast test samples the (file, leaf, mutation) triples (hypothesis); the exhaustive one over
 every triple is marked slow.
