@@ -53,10 +53,11 @@ def main() -> None:
         d = Path(tempfile.mkdtemp(prefix="aeroshell-case-rows-"))
         (d / "c.toml").write_text(text)
         for name, body in (extra or {}).items():
+            (d / name).parent.mkdir(parents=True, exist_ok=True)
             (d / name).write_text(body)
-        before = {p.name for p in d.iterdir()}
+        before = {str(p.relative_to(d)) for p in d.rglob("*")}
         rc, line = sh(cmd, d)
-        left = sorted({p.name for p in d.iterdir()} - before)
+        left = sorted({str(p.relative_to(d)) for p in d.rglob("*")} - before)
         note = f"; written: {', '.join(left) or 'nothing'}"
         if keep is not None:
             same = (d / keep).read_text() == (extra or {})[keep]
@@ -77,6 +78,9 @@ def main() -> None:
         mutate(r"^crew = false", 'crew = true\ncrew_limit_file = "crew.csv"'),
         f"{a} fly c.toml -o crew.csv", {"crew.csv": "duration_s,limit_g\n1,10\n"},
         keep="crew.csv")
+    row("1 inputs", '`atmosphere = "out/ledger.csv"`, `A size c.toml -o out`',
+        mutate(r'^atmosphere = "pathfinder"', 'atmosphere = "out/ledger.csv"'),
+        size, {"out/ledger.csv": TABLE}, keep="out/ledger.csv")
     # 5: misspelled tables and keys
     for old, new, shown in ((r"^\[optimisation\]$", "[optimization]", "`[optimization]`"),
                             (r"^\[sizing\]$", "[sizng]", "`[sizng]`"),

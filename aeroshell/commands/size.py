@@ -68,6 +68,7 @@ def run(args) -> int:
 
     checked = case_schema.check_case(case)
     outputs = plan_outputs(args, inputs=[*checked.inputs[:1], case, *checked.named])
+    _check_named_inputs(outputs.target("--output"), checked.named)
     if args.check:
         from aeroshell.commands.fly import check_only
 
@@ -111,6 +112,27 @@ def run(args) -> int:
     else:
         print(_format(doc, res, fold))
     return 0 if res.feasible else 1
+
+
+#: The files ``-o DIR`` writes into its folder (an existing folder keeps its other files).
+FILES = ("trajectory.parquet", "ledger.csv", "breakdown.csv", "convergence.csv",
+         "convergence.png")
+
+
+def _check_named_inputs(folder: Path | None, named) -> None:
+    """Refuse an output folder where a file this command writes is a file the case names
+    (``atmosphere = "out/ledger.csv"`` with ``-o out``)."""
+    import os
+
+    from aeroshell.commands._outputs import OutputError
+
+    if folder is None:
+        return
+    for f in named:
+        p = Path(str(f))
+        if p.name in FILES and os.path.abspath(p.parent) == os.path.abspath(folder):
+            raise OutputError(f"--output {str(folder)!r} would replace {str(p)!r}, an input of "
+                              f"this command ({f.why}); give another folder")
 
 
 def _write(d: Path, res, fold: bool) -> None:

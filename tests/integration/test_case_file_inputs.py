@@ -84,3 +84,20 @@ def test_a_study_refuses_a_bad_case_file_it_names_before_any_case(tmp_path, caps
     code, out, err = _run(["study", "s.toml", "--check"], capsys)
     assert code == 0 and "valid" in out, err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml", "s.toml"]
+
+
+def test_size_does_not_overwrite_a_named_input_inside_its_output_folder(tmp_path, capsys,
+                                                                       monkeypatch):
+    """``size -o out`` writes ledger.csv into out/ (an existing folder keeps its other files):
+    a case whose atmosphere is out/ledger.csv is refused before any work."""
+    monkeypatch.chdir(tmp_path)
+    text = (ROOT / "aeroshell" / "cases" / "msl.toml").read_text()
+    (tmp_path / "c.toml").write_text(
+        text.replace('atmosphere = "pathfinder"', 'atmosphere = "out/ledger.csv"'))
+    (tmp_path / "out").mkdir()
+    (tmp_path / "out" / "ledger.csv").write_text(TABLE)
+    code, _, err = _run(["size", "c.toml", "-o", "out"], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "would replace" in err and "names it in [flight] atmosphere" in err, err
+    assert (tmp_path / "out" / "ledger.csv").read_text() == TABLE
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["ledger.csv"]
