@@ -37,7 +37,6 @@ import itertools
 import json
 import math
 import re
-import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -313,10 +312,9 @@ def _data(name_or_path: str) -> dict:
             raise ValueError(f"unknown study {name_or_path!r}; built-in studies: "
                              f"{', '.join(valid)} (or give a .toml file)")
         text = (resources.files("studies") / "builtin" / f"{name_or_path}.toml").read_text()
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"study {str(name_or_path)!r} is not valid TOML: {exc}") from None
+    from geometry.schema import read_toml
+
+    return read_toml(text, f"study {str(name_or_path)!r}")  # a syntax error or deep nesting
 
 
 def _apply_reading(name_or_path, data: dict, reading: str, fixed: dict) -> None:
@@ -364,6 +362,11 @@ def load(name_or_path: str, quick: bool = False, reading: str | None = None) -> 
         raise ValueError(f"{where} unknown keys {', '.join(unknown)}"
                          f"{suggestion(unknown[0], _KEYS) if len(unknown) == 1 else ''}; "
                          f"valid keys: {', '.join(sorted(_KEYS))}")
+    if not isinstance(data.get("description", ""), str):
+        from geometry.schema import short
+
+        raise ValueError(f"{where} description must be a string, got "
+                         f"{short(data['description'])}")
     evaluate = data.get("evaluate", "")
     _check_evaluate(where, evaluate)
     name = data.get("name", p.stem)

@@ -1,6 +1,7 @@
 """``aeroshell size``: size as you fly and maximise the payload of a case (the paper's III.D).
 
-``aeroshell size CASE [--generations N --population N --seed S --workers N] [--json] [-o DIR]``
+``aeroshell size CASE [--generations N --population N --seed S --workers N] [--json] [-o DIR]
+[--check]``
 
 ``CASE`` is a built-in case (``msl``, ``human``) or a TOML file with ``[flight]``,
 ``[sizing]`` and ``[optimisation]`` tables (docs/sizing.md). A genetic algorithm (pymoo) varies
@@ -13,7 +14,8 @@ Tables 4 and 6. A case with no feasible design says so and names the binding con
 by table row, keys ``heatshield``, ``backshell``, ``payload``, ...), ``design``,
 ``constraints``, ``feasible``, ``binding``, ``convergence``, ``k_factors``. ``-o DIR`` writes
 ``trajectory.parquet``, ``ledger.csv``, ``breakdown.csv``, ``convergence.csv`` and
-``convergence.png`` into a folder.
+``convergence.png`` into a folder. The case file is checked whole before any work
+(docs/sizing.md, "Case files"); ``--check`` stops after reading the sizing problem.
 """
 
 from __future__ import annotations
@@ -36,6 +38,9 @@ def add_parser(subparsers) -> None:
                    help="folder for the trajectory, ledger and convergence plot")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--check", action="store_true",
+                   help="check the case file and read its sizing problem, then exit: nothing "
+                        "flown, nothing written")
     p.set_defaults(run=run)
 
 
@@ -58,7 +63,16 @@ def run(args) -> int:
         value = getattr(args, opt[2:])
         if value is not None:
             validate.integer(opt, value, lo, hi)
-    outputs = plan_outputs(args, inputs=[case])
+    # the case file is checked whole, and the files it names are inputs too
+    from aeroshell import case_schema
+
+    checked = case_schema.check_case(case)
+    outputs = plan_outputs(args, inputs=[*checked.inputs[:1], case, *checked.named])
+    _check_named_inputs(outputs.target("--output"), checked.named)
+    if args.check:
+        from aeroshell.commands.fly import check_only
+
+        return check_only(case, checked)
 
     from sizing import flight_sizing as fs
     from sizing import optimise as op
@@ -98,6 +112,27 @@ def run(args) -> int:
     else:
         print(_args.no_negative_zero(_format(doc, res, fold)))
     return 0 if res.feasible else 1
+
+
+#: The files ``-o DIR`` writes into its folder (an existing folder keeps its other files).
+FILES = ("trajectory.parquet", "ledger.csv", "breakdown.csv", "convergence.csv",
+         "convergence.png")
+
+
+def _check_named_inputs(folder: Path | None, named) -> None:
+    """Refuse an output folder where a file this command writes is a file the case names
+    (``atmosphere = "out/ledger.csv"`` with ``-o out``)."""
+    import os
+
+    from aeroshell.commands._outputs import OutputError
+
+    if folder is None:
+        return
+    for f in named:
+        p = Path(str(f))
+        if p.name in FILES and os.path.abspath(p.parent) == os.path.abspath(folder):
+            raise OutputError(f"--output {str(folder)!r} would replace {str(p)!r}, an input of "
+                              f"this command ({f.why}); give another folder")
 
 
 def _write(d: Path, res, fold: bool) -> None:

@@ -2,7 +2,7 @@
 
 ``aeroshell study NAME|FILE.toml [-o DIR] [--workers N] [--executor serial|joblib|dask]
 [--scheduler tcp://HOST:8786] [--quick] [--reading NAME] [--retry-failed] [--restart]
-[--allow-custom-evaluator] [--json]``
+[--allow-custom-evaluator] [--json] [--check]``
 
 Cases are appended to ``DIR/results.sqlite`` as each finishes; rerunning on the same folder
 computes only the missing cases (``--retry-failed`` re-runs the failed ones). The store
@@ -55,6 +55,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--allow-custom-evaluator", action="store_true",
                    help="allow evaluate = 'module:function' (imports and runs that code)")
     p.add_argument("--json", action="store_true", help="print the run summary as JSON")
+    p.add_argument("--check", action="store_true",
+                   help="check the study file, its limits and the case files it reads, then "
+                        "exit: nothing run, nothing written")
     p.set_defaults(run=run)
 
 
@@ -108,9 +111,15 @@ def run(args) -> int:
     # before anything is expanded, imported or stored
     study.check_limits(s, where=f"study {name!r}")
     study.check_case_ids(s, where=f"study {name!r}:")
+    # the case files its cases read are checked whole, and with the files they name are inputs
+    from aeroshell import case_schema
+
+    inputs += case_schema.check_study_cases(s, f"study {name!r}:")
     folder = Path(args.output_dir) if args.output_dir is not None else Path("runs") / s.name
-    if args.output_dir is None:
-        plan_outputs(folders={"--output": folder}, inputs=inputs)
+    plan_outputs(folders={"--output": folder}, inputs=inputs)
+    if args.check:
+        print(f"study {name!r}: valid ({s.name}, evaluate {s.evaluate!r})")
+        return 0
     folder.parent.mkdir(parents=True, exist_ok=True)  # the store makes the folder itself
     opts = {"scheduler": scheduler} if kind == "dask" else {}
     ex = executors.get(kind, workers, **opts)
