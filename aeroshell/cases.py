@@ -35,7 +35,7 @@ class Vehicle:
 @dataclass(frozen=True)
 class Case:
     """A case: its vehicles (may be none) and its other tables as read (``flight``, later
-    ``sizing``; the flight table is read by :func:`trajectory.fly.load_case`)."""
+    ``sizing``; the flight table is read by :func:`trajectory.flight_case.load`)."""
 
     name: str
     description: str

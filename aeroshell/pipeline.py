@@ -168,9 +168,9 @@ def heating(blunt_mesh, alpha_blunt_deg: float) -> dict:
 def flights(out: Path) -> dict:
     """Mars Pathfinder flown with its flight-traced drag through the reconstructed atmosphere
     (``flights/pathfinder.parquet``): the summary's peak deceleration and mortar-fire state."""
-    from trajectory import fly
+    from trajectory import flight_case, fly
 
-    res = fly.fly(fly.load_case("pathfinder"))
+    res = fly.fly(flight_case.load("pathfinder"))
     (out / "flights").mkdir(parents=True, exist_ok=True)
     res.write(out / "flights" / "pathfinder.parquet")
     keep = ("peak_deceleration", "peak_deceleration_time", "peak_heat_rate", "heat_load",

@@ -121,10 +121,10 @@ def main() -> None:
 
     import numba
 
-    from trajectory import fly
+    from trajectory import flight_case, fly
 
-    pf = fly.load_case("pathfinder")
-    msl = fly.load_case("msl")
+    pf = flight_case.load("pathfinder")
+    msl = flight_case.load("msl")
     t0 = time.perf_counter()
     fly.fly(pf, history=False)
     fly.fly(msl, history=False)
@@ -134,7 +134,7 @@ def main() -> None:
     for name, cfg in (("pathfinder (entry, parachute to the ground)", pf),
                       ("msl (entry, parachute, gravity turn with its thrust iteration)", msl),
                       ("human (entry, gravity turn from Mach 2.3, divert)",
-                       fly.load_case("human"))):
+                       flight_case.load("human"))):
         med, best, cpu = _median_time(lambda c=cfg: fly.fly(c, history=False), args.repeat)
         print(f"  {name:<66s} median {med * 1e3:7.2f} ms  best {best * 1e3:7.2f} ms  "
               f"CPU {cpu * 1e3:7.2f} ms")

@@ -1,6 +1,6 @@
 """Fly, size as you fly, constrain and optimise one case (the paper's III.D loop).
 
-A case file holds one ``[flight]`` table (read by :func:`trajectory.fly.load_case`) and, for
+A case file holds one ``[flight]`` table (read by :func:`trajectory.flight_case.load`) and, for
 sizing, two more tables (documented in docs/sizing.md):
 
 ``[sizing]``
@@ -116,7 +116,7 @@ def _read(name_or_path) -> tuple[dict, str]:
 def sized_flight(name_or_path):
     """The case's flight with the size-as-you-fly jettison hook (:class:`sizing.ledger.Jettison`)
     when the case has a ``[sizing]`` table that flies its jettisons; ``None`` otherwise (a
-    plain flight case, or one :func:`trajectory.fly.load_case` will refuse with its reason)."""
+    plain flight case, or one :func:`trajectory.flight_case.load` will refuse with its reason)."""
     from trajectory import flight_case
 
     p = Path(str(name_or_path))
@@ -194,11 +194,10 @@ def load(name_or_path, k_areas: sf.ScaleFactors | None = None) -> SizingProblem:
 
 
 def _load(name_or_path, k_areas: sf.ScaleFactors | None = None) -> SizingProblem:
-    from trajectory import decelerators
-    from trajectory import fly as tfly
+    from trajectory import decelerators, flight_case
 
     data, name = _read(name_or_path)
-    flight = tfly.load_case(name_or_path)
+    flight = flight_case.load(name_or_path)
     s = dict(data.get("sizing", {}))
     bad = sorted(set(s) - _SIZING_KEYS)
     if bad:

@@ -8,7 +8,7 @@ impact and "never reached Mach 0.8" end the flight as events with ``feasible = F
 reason, not as errors.
 
 ``fly_ballistic(...)`` is the one-call ballistic entry (the AMAT comparison, quick studies);
-``load_case(name_or_path)`` reads a TOML case (:mod:`trajectory.flight_case`).
+A TOML case is read by :func:`trajectory.flight_case.load`; plots are :mod:`trajectory.plots`.
 """
 
 from __future__ import annotations
@@ -612,18 +612,3 @@ def fly_ballistic(mass: float, area: float, cd_of_mach, altitude: float, speed: 
                        heating=heating.sutton_graves(nose_radius), dt=dt,
                        ground_altitude=ground_altitude, stop_time=stop_time)
     return fly(cfg)
-
-
-def load_case(name_or_path) -> FlightConfig:
-    """A flight case: a built-in name (``pathfinder``, ``msl``, ``human``) or a TOML path."""
-    from trajectory import flight_case
-
-    return flight_case.load(name_or_path)
-
-
-def write_plots(result: FlightResult, folder) -> list:
-    """Altitude-velocity, deceleration, heat rate and dynamic pressure against time, as PNG
-    files in ``folder`` (matplotlib, imported here); returns the paths."""
-    from trajectory import plots
-
-    return plots.write(result, folder)

@@ -68,10 +68,10 @@ def run(args) -> int:
     if args.check:
         return check_only(case, checked)
     from sizing import flight_sizing
-    from trajectory import fly, result
+    from trajectory import flight_case, fly, plots, result
 
     # a case with a [sizing] table flies as it is sized: each mass leaves when it is jettisoned
-    cfg = flight_sizing.sized_flight(case) or fly.load_case(case)
+    cfg = flight_sizing.sized_flight(case) or flight_case.load(case)
     if dt is not None:
         cfg = replace(cfg, dt=dt)
     with outputs.commit():
@@ -79,7 +79,7 @@ def run(args) -> int:
         if args.output is not None:
             res.write(outputs["--output"])
         if args.plot_dir is not None:
-            fly.write_plots(res, outputs.folder("--plot"))
+            plots.write(res, outputs.folder("--plot"))
     s = result.clean_json(res.summary)
     if args.json:
         print(json.dumps(s, allow_nan=False))

@@ -11,17 +11,17 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from trajectory import aerodynamics, fly, planet
+from trajectory import aerodynamics, flight_case, fly, planet
 from trajectory.flight_case import pathfinder_entry_latlon
 
 
 @pytest.fixture(scope="module")
 def flown():
-    return fly.fly(fly.load_case("pathfinder"))
+    return fly.fly(flight_case.load("pathfinder"))
 
 
 def test_entry_state_is_the_published_one():
-    cfg = fly.load_case("pathfinder")
+    cfg = flight_case.load("pathfinder")
     lat, lon = pathfinder_entry_latlon()
     assert cfg.entry.lat_deg == pytest.approx(lat, abs=1e-6)
     assert cfg.entry.lon_deg == pytest.approx(lon, abs=1e-6)
@@ -70,7 +70,7 @@ def test_history_agrees_with_the_reconstruction_altitudes(flown):
 def test_time_step_does_not_move_the_answer():
     """RK4 at 0.4, 0.2 and 0.1 s: the peak and the mortar-fire state move by far less than the
     tolerances (fourth order; see tests/unit/test_trajectory_eom.py for the order)."""
-    base = fly.load_case("pathfinder")
+    base = flight_case.load("pathfinder")
     res = [fly.fly(replace(base, dt=dt), history=False).summary for dt in (0.4, 0.2, 0.1)]
     pk = [r["peak_deceleration"] for r in res]
     alt = [r["mortar_fire"]["altitude"] for r in res]
@@ -97,7 +97,7 @@ def test_modified_newtonian_drag_moves_the_peak_little(flown):
     (18-25), so the vehicle flies deeper before the drag builds: the peak comes later, and
     lower because the reconstructed atmosphere's scale height changes with altitude (in an
     exponential atmosphere the Allen-Eggers peak would not depend on CD at all)."""
-    cfg = fly.load_case("pathfinder")
+    cfg = flight_case.load("pathfinder")
     s = flown.summary
     res = {g: fly.fly(replace(cfg, aero=_newtonian(g)), history=False).summary
            for g in (1.1, 1.29)}
@@ -117,7 +117,7 @@ def test_ballistic_helper_flies_the_same_entry():
                           -13.6499, lat_deg=lat, lon_deg=lon, heading_deg=253.6746,
                           planet=planet.MARS_PATHFINDER_FRAME, nose_radius=0.6625,
                           stop_time=169.6, ref_length=1.325)
-    s = fly.fly(fly.load_case("pathfinder"), history=False).summary
+    s = fly.fly(flight_case.load("pathfinder"), history=False).summary
     assert r.summary["peak_deceleration"] == pytest.approx(s["peak_deceleration"], rel=1e-9)
     assert r.summary["final"]["t"] == pytest.approx(169.6)
     assert r.summary["final"]["altitude"] == pytest.approx(s["mortar_fire"]["altitude"],

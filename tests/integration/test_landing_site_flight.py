@@ -11,12 +11,12 @@ import numpy as np
 import pytest
 
 from aeroshell import cli
-from trajectory import fly
+from trajectory import flight_case, fly
 
 
 @pytest.fixture(scope="module")
 def msl():
-    return fly.load_case("msl")
+    return flight_case.load("msl")
 
 
 def _event(res, name):

@@ -11,6 +11,7 @@ import pytest
 from sizing import flight_sizing as fs
 from sizing import ledger as lg
 from studies import sizing_cases as sc
+from trajectory import flight_case
 from trajectory import fly as tfly
 
 
@@ -107,7 +108,7 @@ def test_without_flown_jettisons_the_flight_keeps_its_mass_to_ignition():
 
 
 def test_a_hook_drops_exactly_its_mass_and_bad_hooks_are_refused():
-    base = tfly.load_case("human")
+    base = flight_case.load("human")
     base = dataclasses.replace(base, datum=base.datum.with_elevation(LOW_SITE, "test"))
     res = tfly.fly(dataclasses.replace(base, jettison=lambda ev, t, seen: 1000.0))
     (d,) = res.summary["jettisons"]
@@ -123,7 +124,7 @@ def test_a_hook_drops_exactly_its_mass_and_bad_hooks_are_refused():
 
 def test_the_hook_sees_the_flight_so_far():
     seen = []
-    base = tfly.load_case("msl")
+    base = flight_case.load("msl")
     res = tfly.fly(dataclasses.replace(base, jettison=lambda ev, t, s: seen.append(
         (ev, t, dict(s))) or 0.0))
     (dep, ign) = seen

@@ -8,13 +8,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from trajectory import decelerators, descent, eom, fly
+from trajectory import decelerators, descent, eom, flight_case, fly
 from trajectory.planet import G0
 
 
 @pytest.fixture(scope="module")
 def msl():
-    return fly.load_case("msl")
+    return flight_case.load("msl")
 
 
 def _drag_jump(res, phase_before, phase_after):

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from aeroshell.commands import fly as fly_cmd
-from trajectory import eom, fly
+from trajectory import eom, flight_case, fly
 from trajectory.segment import Segment
 
 START = -1e300  # what trajectory.eom's peak trackers hold before their first sample
@@ -30,7 +30,7 @@ def _segment(acc, acc_t, heat, heat_t, q, q_t, t_end=0.0) -> Segment:
 
 
 def _summary(*segments):
-    cfg = fly.load_case("pathfinder")
+    cfg = flight_case.load("pathfinder")
     phases = [fly._Phase(f"p{i}", s, 0.0) for i, s in enumerate(segments)]
     return fly._summary(cfg, phases, [], None, False, "integration failed at t = 0.0 s", None,
                         None, 0.0)
