@@ -53,17 +53,7 @@ import numpy as np
 
 from aero import flow, kernels
 from aero.flow import Gas
-
-# Re-exported: the mesh preparation and occlusion (aero.occlusion), importable from here as
-# before (with the private helpers the tests and benchmarks use).
-from aero.occlusion import (  # noqa: F401
-    _any_hit,
-    _check_mesh,
-    _occlusion_rows,
-    _prepared,
-    mesh_hash,
-    occluded_faces,
-)
+from aero.occlusion import _check_mesh, _occlusion_rows, _prepared, occluded_faces
 from geometry import validate
 
 #: Keys of :func:`coefficients` (and columns of an :class:`aero.table.AeroTable` after the

@@ -66,9 +66,9 @@ def _vehicle(target_faces: int):
 
 
 def _arrays(mesh):
-    from aero import panel
+    from aero import occlusion
 
-    p = panel._prepared(mesh)
+    p = occlusion._prepared(mesh)
     return p.nt, p.g
 
 
@@ -286,11 +286,11 @@ def report_kernels(k: dict, r: dict) -> None:
 def sweep_vs_numpy(mesh, quick=False) -> dict:
     """``aero.panel.sweep`` (91 alpha, Newtonian, back-face) against the plain numpy pass
     ``(min(D @ n.T, 0)**2) @ g`` on the same mesh, same process (wall-clock)."""
-    from aero import flow, panel
+    from aero import flow, occlusion, panel
 
     alpha = np.radians(np.linspace(-30.0, 60.0, 91))
     panel.sweep(mesh, alpha[:2], model="newtonian", shadow="backface")
-    prep = panel._prepared(mesh)
+    prep = occlusion._prepared(mesh)
     D = flow.freestream_directions(alpha, np.zeros_like(alpha))
     n, g = prep.normals, np.ascontiguousarray(prep.g.T)
     rep = 3 if quick else 7
@@ -312,7 +312,7 @@ def mesh_preparation(target_faces: int) -> dict:
 import time
 t0 = time.perf_counter()
 from geometry import shapes, mesh as gmesh
-from aero import panel
+from aero import occlusion, panel
 t1 = time.perf_counter()
 c1 = time.process_time()
 me = 0.2 * (18880.0 / {target_faces}) ** 0.5
@@ -320,7 +320,7 @@ m = shapes.pathfinder_like(10.0).build(max_edge=me)
 t2 = time.perf_counter()
 s = gmesh.summary(m)
 t3 = time.perf_counter()
-panel._prepared(m); panel.occluded_faces(m, (1.0, 0.0, 0.0))
+occlusion._prepared(m); occlusion.occluded_faces(m, (1.0, 0.0, 0.0))
 t4 = time.perf_counter()
 c4 = time.process_time()
 print(len(m.faces), t1 - t0, t2 - t1, t3 - t2, t4 - t3, c4 - c1)

@@ -78,7 +78,7 @@ print(json.dumps(out))
 def run(pysagas_python: str, sections: int, machs, alphas, gamma: float) -> dict:
     import trimesh
 
-    from aero import flow, kernels, panel
+    from aero import flow, kernels, occlusion, panel
     from aero import testing as vb
     from aero.flow import Gas
 
@@ -120,7 +120,7 @@ def run(pysagas_python: str, sections: int, machs, alphas, gamma: float) -> dict
                       shadow="backface")
     t_ours = time.perf_counter() - t0
     # kernel alone
-    prep = panel._prepared(ours)
+    prep = occlusion._prepared(ours)
     dirs = np.ascontiguousarray(flow.freestream_directions(a_rad, np.zeros_like(a_rad)))
     tables = np.stack([flow.tangent_wedge_table(m, gamma) for m in machs])
     cd = np.tile(np.arange(len(alphas), dtype=np.int64), len(machs))

@@ -117,7 +117,7 @@ def nose_radius_of(shape) -> float:
 
 def ballistic_coefficient(mass: float, aero: AeroArrays, mach: float = math.inf) -> float:
     """m / (CD A) (kg/m^2) at a Mach number (continuum CD)."""
-    from trajectory import eom
+    from trajectory import eom_tables
 
-    cd = eom.interp1(float(mach), aero.mach, np.ascontiguousarray(aero.cd[:, 0]))
+    cd = eom_tables.interp1(float(mach), aero.mach, np.ascontiguousarray(aero.cd[:, 0]))
     return mass / (cd * aero.area)

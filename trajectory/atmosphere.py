@@ -101,7 +101,7 @@ class Atmosphere:
 
     @property
     def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(atm, atmp)`` for :func:`trajectory.eom.atm_eval` (see its docstring)."""
+        """``(atm, atmp)`` for :func:`trajectory.eom_tables.atm_eval` (see its docstring)."""
         return self._arrays
 
     def shifted(self, dh: float, name: str | None = None) -> Atmosphere:
@@ -125,10 +125,10 @@ class Atmosphere:
     def at(self, altitude) -> dict[str, np.ndarray]:
         """Density, pressure, temperature and speed of sound at altitudes (m), as the
         kernel sees them."""
-        from trajectory import eom
+        from trajectory import eom_tables
 
         h = np.atleast_1d(np.asarray(altitude, dtype=float))
-        res = eom.atm_eval_many(h, *self._arrays)
+        res = eom_tables.atm_eval_many(h, *self._arrays)
         t = res[:, 2]
         return {"density": res[:, 0], "pressure": res[:, 1], "temperature": t,
                 "speed_of_sound": np.sqrt(self.gamma * self.specific_gas_constant * t)}

@@ -54,17 +54,10 @@ from numba import njit
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-from trajectory.eom_tables import (  # noqa: F401  (re-exported: callers use eom.X)
+from trajectory.eom_tables import (
     _FM,
-    _bisect,
-    _hermite,
     _interp2,
-    _lin_extrap_seg,
-    _seg,
-    atm_eval,
-    atm_eval_many,
     atm_rho_t,
-    heat_rate,
     heat_rate_ln,
     interp1,
 )

@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from trajectory.eom import _FM, NSTATS, NY, integrate
+from trajectory.eom import NSTATS, NY, integrate
+from trajectory.eom_tables import _FM
 
 
 @njit(cache=True, fastmath=_FM, parallel=True)

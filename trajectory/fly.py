@@ -25,7 +25,7 @@ from trajectory import descent as descent_mod
 from trajectory import eom, heating, segment
 from trajectory.decelerators import IAD, Parachute, Retropropulsion
 from trajectory.planet import G0, MARS, Planet, inertial_to_relative
-from trajectory.result import FlightResult, HistoryColumns, clean_json, read_flight  # noqa: F401
+from trajectory.result import FlightResult, HistoryColumns, clean_json
 from trajectory.segment import AeroArrays, Event, Thrust
 
 #: History columns (other modules build on these names); altitudes in m above the reference

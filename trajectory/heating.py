@@ -2,7 +2,8 @@
 
 A heating model is a table of ``ln q`` (q the heat flux, W/m^2) over ``ln rho`` (kg/m^3)
 and ``ln V`` (m/s). The kernel interpolates it bilinearly, extrapolating linearly beyond the
-grid (``trajectory.eom.heat_rate``), and sets q = 0 where rho < :data:`RHO_MIN` (1e-14 kg/m^3).
+grid (``trajectory.eom_tables.heat_rate``), and sets q = 0 where rho < :data:`RHO_MIN`
+(1e-14 kg/m^3).
 It integrates the heat load (J/m^2) and tracks the peak heat rate.
 
 - :func:`sutton_graves`: the stagnation-point relation of Sutton and Graves (1971),
@@ -60,11 +61,11 @@ class HeatingGrid:
 
     def rate(self, density, speed) -> np.ndarray:
         """Heat flux (W/m^2) at densities (kg/m^3) and speeds (m/s), as the kernel has it."""
-        from trajectory import eom
+        from trajectory import eom_tables
 
         rho = np.atleast_1d(np.asarray(density, float))
         vel = np.broadcast_to(np.asarray(speed, float), rho.shape)
-        return np.array([eom.heat_rate(float(a), float(b), self.ln_rho, self.ln_v, self.ln_q,
+        return np.array([eom_tables.heat_rate(float(a), float(b), self.ln_rho, self.ln_v, self.ln_q,
                                        RHO_MIN) for a, b in zip(rho, vel, strict=True)])
 
 

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aero import flow, panel
+from aero import flow, occlusion, panel
 from aero import testing as vb
 from aero.flow import Gas
 
@@ -156,7 +156,7 @@ def test_occlusion_equals_backface_on_convex_bodies(sphere, sphere_cone):
         assert body.is_convex
         for a, b in ((0.0, 0.0), (0.35, 0.1), (-0.6, -0.3), (1.2, 0.5)):
             v = flow.freestream_direction(a, b)
-            idx, frac = panel.occluded_faces(body, v, use_hull=False)  # rays really cast
+            idx, frac = occlusion.occluded_faces(body, v, use_hull=False)  # rays really cast
             assert idx.size == 0
             co = panel.coefficients(body, a, b, shadow="occlusion", reference=SPHERE_REF)
             cb = panel.coefficients(body, a, b, shadow="backface", reference=SPHERE_REF)
@@ -189,7 +189,7 @@ def test_surface_cp_matches_models_and_partial_shadow():
     cb = panel.surface_cp(body, a, shadow="backface")
     np.testing.assert_allclose(cb, np.where(c < 0, KINF * c * c, 0.0), atol=1e-14)
     co = panel.surface_cp(body, a, shadow="occlusion")
-    idx, frac = panel.occluded_faces(body, v)
+    idx, frac = occlusion.occluded_faces(body, v)
     np.testing.assert_allclose(co[idx], (1 - frac) * cb[idx], atol=1e-14)
     assert np.any((frac > 0) & (frac < 1))  # partial fractions exist on the shadow edge
     cn = panel.surface_cp(body, a, model="newtonian", shadow="backface")
@@ -227,7 +227,7 @@ def test_occlusion_on_iad_vehicle_hides_torus_and_backshell_not_the_front(a_deg)
     names = m.metadata["region_names"]
     reg = np.asarray(m.metadata["face_region"])
     v = flow.freestream_direction(math.radians(a_deg), 0.0)
-    idx, frac = panel.occluded_faces(m, v)
+    idx, frac = occlusion.occluded_faces(m, v)
     wind = m.face_normals @ v < 0
     hidden = {n: int((reg[idx] == i).sum()) for i, n in enumerate(names)}
     windward = {n: int((wind & (reg == i)).sum()) for i, n in enumerate(names)}
@@ -249,7 +249,7 @@ def test_occlusion_query_agrees_with_trimesh_intersects_any():
     o = rng.uniform(-1.0, 4.0, (20000, 3))
     d = rng.normal(size=(20000, 3))
     d /= np.linalg.norm(d, axis=1)[:, None]
-    fast = panel._any_hit(body, o, d)
+    fast = occlusion._any_hit(body, o, d)
     ref = body.ray.intersects_any(ray_origins=o, ray_directions=d)
     assert fast.mean() > 0.05
     assert np.mean(fast == ref) > 0.9995  # float32 ties at edges only

@@ -9,7 +9,7 @@ import sys
 import pytest
 
 from aeroshell import cases, cli
-from trajectory import fly
+from trajectory import fly, result
 
 
 def _run(args, capsys):
@@ -29,7 +29,7 @@ def test_pathfinder_json_has_the_peak_and_the_mortar_fire(capsys, tmp_path):
     for key in ("peak_heat_rate", "heat_load", "peak_dynamic_pressure", "events", "touchdown",
                 "propellant", "feasible", "reason"):
         assert key in s
-    back = fly.read_flight(out_file)
+    back = result.read_flight(out_file)
     assert list(back.history.columns) == list(fly.HISTORY_COLUMNS)
     assert back.summary["peak_deceleration"] == pytest.approx(s["peak_deceleration"])
     assert set(back.history.phase) == {"entry", "parachute"}
@@ -51,7 +51,7 @@ def test_every_built_in_case_flies(capsys, tmp_path):
         assert s["feasible"], s["reason"]
         assert s["jettisons"], "a sized case loses its jettisoned masses in flight"
         assert s["touchdown"]["speed"] < 1.0
-        hist = fly.read_flight(csv).history
+        hist = result.read_flight(csv).history
         assert hist.phase.iloc[-1] == "descent"
         target = {"msl": 0.0, "human": 50.0}[name]  # the human case stops 50 m up, then diverts
         assert hist.altitude_agl.iloc[-1] == pytest.approx(target, abs=0.05)

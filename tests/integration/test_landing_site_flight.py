@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from aeroshell import cli
-from trajectory import flight_case, fly
+from trajectory import flight_case, fly, result
 
 
 @pytest.fixture(scope="module")
@@ -61,7 +61,7 @@ def test_fly_writes_the_three_altitudes(tmp_path, capsys, suffix):
     assert cli.main(["fly", "msl", "--json", "-o", str(out)]) == 0
     s = json.loads(capsys.readouterr().out)
     assert s["site"]["elevation_mola"] == 1000.0 and s["site"]["source"]
-    back = fly.read_flight(out)
+    back = result.read_flight(out)
     for col in ("altitude", "altitude_areoid", "altitude_agl"):
         assert col in back.history.columns
     assert back.history.altitude_agl.iloc[-1] == pytest.approx(0.0, abs=0.05)

@@ -8,7 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from trajectory import decelerators, descent, eom, flight_case, fly
+from trajectory import decelerators, descent, eom_tables, flight_case, fly
 from trajectory.planet import G0
 
 
@@ -46,7 +46,7 @@ def test_iad_from_the_panel_solution_deploys_at_mach_5_and_goes_subsonic(msl):
     a, b = _drag_jump(res, "entry", "iad")
     ratio = b.deceleration_g / a.deceleration_g
     cd_body = 1.54
-    cd_iad = eom.interp1(5.0, aero_iad.mach, np.ascontiguousarray(aero_iad.cd[:, 0]))
+    cd_iad = eom_tables.interp1(5.0, aero_iad.mach, np.ascontiguousarray(aero_iad.cd[:, 0]))
     lift_factor = math.hypot(1.0, 0.21)  # the entry phase also carries lift
     assert ratio == pytest.approx(cd_iad * aero_iad.area / (cd_body * msl.aero.area)
                                   / lift_factor, rel=0.01)

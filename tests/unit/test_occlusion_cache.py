@@ -47,10 +47,10 @@ def test_sweep_longer_than_the_cache_does_not_thrash(monkeypatch):
 def test_cached_occlusion_equals_fresh(monkeypatch):
     mesh = _concave()
     v = flow.freestream_direction(0.1, 0.05)
-    i1, f1 = panel.occluded_faces(mesh, v)
+    i1, f1 = occlusion.occluded_faces(mesh, v)
     assert i1.size > 0  # the front box hides part of the rear one
     fresh = _concave()
-    i2, f2 = panel.occluded_faces(fresh, v)
+    i2, f2 = occlusion.occluded_faces(fresh, v)
     np.testing.assert_array_equal(i1, i2)
     np.testing.assert_array_equal(f1, f2)
 

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from trajectory import aerodynamics, atmosphere, eom, heating, planet, segment
+from trajectory import aerodynamics, atmosphere, eom, eom_tables, heating, planet, segment
 from trajectory.segment import Event, Thrust
 
 VACUUM = atmosphere.exponential(surface_density=1e-250, scale_height=11.1e3)
@@ -160,10 +160,10 @@ def test_kernel_interpolation_of_the_hypersonic_limit_row():
     """A table ending at mach = inf is approached linearly in 1/Mach."""
     grid = np.array([2.0, 10.0, np.inf])
     vals = np.array([1.4, 1.6, 1.7])
-    assert eom.interp1(20.0, grid, vals) == pytest.approx(1.6 + 0.1 * (1 - 10 / 20))
-    assert eom.interp1(1e9, grid, vals) == pytest.approx(1.7, abs=1e-7)
-    assert eom.interp1(6.0, grid, vals) == pytest.approx(1.5)
-    assert eom.interp1(1.0, grid, vals) == 1.4
+    assert eom_tables.interp1(20.0, grid, vals) == pytest.approx(1.6 + 0.1 * (1 - 10 / 20))
+    assert eom_tables.interp1(1e9, grid, vals) == pytest.approx(1.7, abs=1e-7)
+    assert eom_tables.interp1(6.0, grid, vals) == pytest.approx(1.5)
+    assert eom_tables.interp1(1.0, grid, vals) == 1.4
 
 
 def test_batch_kernel_gives_the_single_runs_answers():
