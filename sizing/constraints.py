@@ -70,6 +70,31 @@ class Constraint:
                 "unit": self.unit, "margin": self.margin, "satisfied": self.satisfied}
 
 
+#: What each built-in constraint measures and against what (the text ``aeroshell size`` prints
+#: under the constraint; sources as in the module docstring).
+MEANINGS = {
+    "crew_deceleration": "the largest ratio, over the g levels of the flight, of the time spent "
+                         "above a level to the time the crew +Gx limit allows there "
+                         "(NASA-STD-3001 Vol. 2, deconditioned crew); limit 1",
+    "peak_heat_rate": "the flight's peak stagnation-point heat rate against the TPS limit "
+                      "(paper III.D.2)",
+    "skip_altitude": "the highest altitude after the vehicle first climbs (0 if it never "
+                     "climbs) against 150 km (paper III.D.2)",
+    "thrust_to_weight": "the peak descent thrust, scaled to the sized vehicle's ignition "
+                        "mass, over the ENTRY weight in Mars gravity (entry mass x 3.711 "
+                        "m/s^2; paper III.B); `fly` prints the flown thrust on the same basis",
+    "terminal_descent": "pass/fail: the flight reached a soft touchdown (1) or not (minus the "
+                        "Mach number it was above the descent's start Mach at impact)",
+}
+
+
+def meaning(name: str) -> str:
+    """What the constraint ``name`` measures (:data:`MEANINGS`; a user constraint: its
+    column and statistic are in its name)."""
+    return MEANINGS.get(name.split(" (", 1)[0], "a constraint of the case file "
+                        "([[sizing.constraints]])")
+
+
 def load_limit_curve(path: str | Path | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The crew limit curve: ``(duration_s, limit_g)``, sorted by duration.
 

@@ -150,8 +150,9 @@ def _format(s: dict, args) -> str:
         lines.append(f"  propellant {k:<10s} {v:10.1f} kg")
     if "descent" in s:
         d = s["descent"]
-        lines.append(f"  gravity-turn thrust {d['thrust']:.0f} N (T/W {d['thrust_to_weight']:.2f}"
-                     f" Mars), {d['iterations']} evaluations")
+        lines.append(f"  gravity-turn thrust {d['thrust']:.0f} N (T/W {d['thrust_to_weight']:.2f}: "
+                     f"over the entry weight, {s['entry_mass']:.6g} kg in Mars gravity), "
+                     f"{d['iterations']} evaluations")
     from aeroshell.commands import _args
 
     if getattr(args, "output", None):

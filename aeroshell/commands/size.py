@@ -151,7 +151,39 @@ def _write(d: Path, res, fold: bool) -> None:
         res.optimum.plot(d / "convergence.png", ylabel="payload (kg)")
 
 
+#: A GA whose best payload rose by more than this fraction over its last generations is
+#: reported as still climbing (the default MSL GA rose 802 -> 808 kg in its last one).
+CLIMB_FRACTION = 0.002
+CLIMB_GENERATIONS = 3
+
+
+def _convergence_note(history) -> list[str]:
+    """One line on the GA's convergence: the best payload's rise over its last
+    :data:`CLIMB_GENERATIONS` generations, and a hint when it is still climbing."""
+    import math
+
+    if history is None or len(history) < 2:
+        return []
+    best = [float(b) for b in history["best"]]
+    k = min(CLIMB_GENERATIONS, len(best) - 1)
+    a, b = best[-1 - k], best[-1]
+    if not (math.isfinite(a) and math.isfinite(b)):
+        return ["  GA: no feasible design in every one of the last generations"]
+    rise = b - a
+    line = (f"  GA: best payload {a:.6g} -> {b:.6g} kg over the last {k} generation(s)"
+            f" ({rise:+.4g} kg)")
+    if rise > CLIMB_FRACTION * max(abs(b), 1.0):
+        line += ": still climbing; --generations (or --population) larger may find more"
+    else:
+        line += ": settled"
+    return [line]
+
+
 def _format(doc: dict, res, fold: bool) -> str:
+    import textwrap
+
+    from sizing import constraints
+
     p = res.problem
     lines = [f"size {doc['case']}: " + ("feasible" if doc["feasible"] else
                                          f"NO feasible design (binding: {doc['binding']})")]
@@ -161,10 +193,20 @@ def _format(doc: dict, res, fold: bool) -> str:
     lines.append("  design:")
     for k, v in doc["design"].items():
         lines.append(f"    {k:<22s} {v:10.4g}")
-    lines.append("  constraints (value, limit, margin):")
+    lines.append("  constraints (value, limit, margin; what each measures below it):")
     for c in res.constraints:
-        lines.append(f"    {c.name:<28s} {c.value:12.5g} {'<=' if c.kind == 'upper' else '>='} "
-                     f"{c.limit:<10.5g} margin {c.margin:11.4g} {c.unit}")
+        if c.name.startswith("terminal_descent"):  # a pass/fail check, not a margin
+            state = ("reached: a soft touchdown" if c.satisfied else
+                     f"NOT reached{c.name.removeprefix('terminal_descent')}")
+            lines.append(f"    {'terminal_descent':<28s} {state}")
+        else:
+            lines.append(f"    {c.name:<28s} {c.value:12.5g} "
+                         f"{'<=' if c.kind == 'upper' else '>='} {c.limit:<10.5g} margin "
+                         f"{c.margin:11.4g} {c.unit}"
+                         + ("" if c.satisfied else "  VIOLATED"))
+        lines.extend(textwrap.wrap(constraints.meaning(c.name), 96,
+                                   initial_indent="      ", subsequent_indent="      "))
+    lines.extend(_convergence_note(res.optimum.history))
     tab = res.ledger.table(fold_propulsion=fold)
     lines.append("  mass breakdown:")
     lines.append("    " + tab.to_string(index=False, float_format=lambda x: f"{x:.4g}")

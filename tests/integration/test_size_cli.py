@@ -77,3 +77,26 @@ def test_a_design_that_lands_no_payload_is_not_feasible(tmp_path, capsys):
                               ('engine_sizing = "flown"', 'engine_sizing = "tw_limit"'))
     assert rc == 1 and not d["feasible"] and d["payload"] is None
     assert d["binding"] == "payload"
+
+
+def test_size_text_explains_its_constraints_and_convergence(capsys):
+    """The text output says what each constraint measures (the T/W basis among them), shows
+    the touchdown as a pass/fail check rather than a zero margin, and says whether the GA
+    was still climbing; its T/W equals the JSON's, which is on fly's basis (entry weight)."""
+    from sizing import constraints as cs
+
+    argv = ["size", "msl", "--generations", "2", "--population", "6"]
+    assert cli.main(argv) == 0
+    text = capsys.readouterr().out
+    assert "terminal_descent             reached: a soft touchdown" in text
+    assert "margin           0" not in text
+    flat = " ".join(text.split())
+    for name in ("peak_heat_rate", "skip_altitude", "thrust_to_weight", "terminal_descent"):
+        assert " ".join(cs.meaning(name).split()) in flat, name
+    assert "over the ENTRY weight in Mars gravity" in flat
+    assert "GA: best payload" in text and ("still climbing" in text or "settled" in text)
+    assert cli.main([*argv, "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    tw = next(c for c in d["constraints"] if c["name"] == "thrust_to_weight")
+    thrust = d["sizing_inputs"]["thrust"]
+    assert tw["value"] == pytest.approx(thrust / (d["entry_mass"] * 3.711), rel=1e-12)
