@@ -18,7 +18,7 @@ Flags
                     one (said in one line) unless ``--strict-port``.
 ``--max-faces``     largest face count drawn per vehicle [40000]; larger meshes are decimated for
                     display only (the aerodynamics use the full mesh).
-``--no-trim``       do not draw the CG trim line.  ``--cg x,z`` CG marker (m).
+``--no-trim``       do not draw the CG trim line.  ``--cg x,y,z`` CG marker (m, as trim's).
 ``--trajectory F``  play a flight back (a ``FlightResult.write`` history, .parquet or .csv): the
                     attitude (alpha, bank) animated, the state (time, altitude, speed, Mach, q,
                     deceleration, phase) on screen; ``--alpha`` defaults to the flight's alpha at
@@ -73,7 +73,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--max-edge", type=float, default=None,
                    help="resolution of built-in vehicles, m [the case's]")
     p.add_argument("--no-trim", action="store_true", help="do not draw the CG trim line")
-    p.add_argument("--cg", default=None, help="CG marker x,z (m)")
+    p.add_argument("--cg", default=None, help="CG marker x,y,z (m, body frame; as trim --cg)")
     p.add_argument("--title", default="aeroshell", help="page title")
     p.add_argument("--trajectory", default=None, metavar="FILE",
                    help="play back a flight history (.parquet or .csv from FlightResult.write)")
@@ -138,12 +138,8 @@ def run(args: argparse.Namespace) -> int:
             args.alpha = repr(vflight.reference_alpha(flight))
     gas = Gas(gamma=args.gamma)
     cg = None
-    if args.cg is not None:
-        c = _args.floats(args.cg, "--cg")
-        if c.size not in (2, 3) or abs(c).max() > _args.POSITION_MAX:
-            raise ValueError(f"--cg must be x,z or x,y,z in m (within ±{_args.POSITION_MAX:g}), "
-                             f"got {args.cg!r}")
-        cg = c
+    if args.cg is not None:  # x,y,z like trim --cg: one convention for a CG
+        cg = _args.vector3(args.cg, "--cg")
     if len(str(args.title)) > 500:
         raise ValueError("--title must be at most 500 characters")
     edge = _args.max_edge(args.max_edge)

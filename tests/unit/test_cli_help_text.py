@@ -172,3 +172,14 @@ def test_the_aero_progress_bar_ends_at_its_total(monkeypatch):
             panel.sweep(mesh, np.radians(np.arange(-30.0, 31.0, 0.5)), shadow=shadow,
                         progress=True)
     assert len(bars) == 4 and all(b.n == b.total for b in bars), [(b.n, b.total) for b in bars]
+
+
+def test_a_cg_is_x_y_z_for_every_command(capsys):
+    """view --cg and trim --cg take the same x,y,z (m); two numbers are refused by both."""
+    from tests.cli_helpers import one_line_error
+
+    for argv in (["view", "sphere_cone_10m", "--max-edge", "1.5", "--cg", "2,0.3",
+                  "--html", "v.html"],
+                 ["trim", "sphere_cone_10m", "--max-edge", "1.5", "--cg", "2,0.3"]):
+        rc = cli.main(argv)
+        one_line_error(rc, capsys.readouterr().err, "--cg", "x,y,z")
