@@ -89,8 +89,12 @@ def test_parquet_round_trip_is_exact(db, tmp_path):
     back = htab.read_database(path)
     assert back.frame.equals(db.frame)
     assert back.meta == db.meta
+    # a plain CSV with its sidecar reads back the same numbers; another suffix is refused
+    csv = htab.read_database(db.write(tmp_path / "heat.csv"))
+    assert csv.meta == db.meta
+    assert np.array_equal(csv.frame.to_numpy(float), db.frame.to_numpy(float))
     with pytest.raises(ValueError, match="parquet"):
-        db.write(tmp_path / "heat.csv")
+        db.write(tmp_path / "heat.txt")
     (tmp_path / "junk.parquet").write_bytes(b"not parquet")
     with pytest.raises(ValueError, match="junk.parquet"):
         htab.read_database(tmp_path / "junk.parquet")
