@@ -1,0 +1,58 @@
+"""aeroshell: conceptual design of Mars entry vehicles.
+
+One import root: the floors live in the repository's top-level folders (``geometry/``,
+``aero/``, ``trajectory/``, ``sizing/``, ``studies/``, ``viewer/``) and are imported as
+``aeroshell.geometry``, ``aeroshell.aero``, ... A wheel installs them inside this package
+(pyproject's ``package-dir`` mapping); an editable install maps them with setuptools'
+finder. In a plain source checkout (the repository root on ``sys.path``) the floors sit
+beside this folder, not in it; :class:`_SourceFloors` then maps exactly the names
+``aeroshell.<floor>`` onto ``<root>/<floor>`` (nothing else of the root, so no folder is
+importable under two names), and each floor's ``__init__`` refuses to be imported under
+its bare top-level name.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+#: The floors, bottom up (imports flow one way: tests/unit/test_import_rules.py).
+FLOORS = ("geometry", "aero", "trajectory", "sizing", "studies", "viewer")
+
+_HERE = Path(__file__).resolve().parent
+
+
+class _SourceFloors:
+    """Meta-path finder for a source checkout: ``aeroshell.<floor>`` -> ``<root>/<floor>``.
+
+    Only the six floor names are claimed; their submodules are then found by the ordinary
+    path finder through the floor's ``__path__``.
+    """
+
+    def __init__(self, root: Path):
+        self.root = root
+
+    def find_spec(self, fullname, path=None, target=None):
+        prefix, _, floor = fullname.partition(".")
+        if prefix != __name__ or floor not in FLOORS:
+            return None
+        init = self.root / floor / "__init__.py"
+        if not init.is_file():
+            return None
+        return importlib.util.spec_from_file_location(
+            fullname, init, submodule_search_locations=[str(self.root / floor)])
+
+
+def _map_source_floors() -> None:
+    if (_HERE / FLOORS[0] / "__init__.py").is_file():
+        return  # an installed wheel: the floors are inside this package
+    root = _HERE.parent
+    if not (root / FLOORS[0] / "__init__.py").is_file():
+        return  # neither layout: leave the import system alone
+    if not any(type(f).__name__ == "_SourceFloors" and getattr(f, "root", None) == root
+               for f in sys.meta_path):
+        sys.meta_path.insert(0, _SourceFloors(root))
+
+
+_map_source_floors()
