@@ -65,20 +65,28 @@ class StoreError(ValueError):
 
 
 def aeroshell_version() -> str:
-    """The aeroshell version: the package metadata, else the source tree's pyproject.toml
-    (the project runs uninstalled from its worktree), else ``"unknown"``."""
-    from importlib import metadata
+    """The version of the aeroshell being run.
 
+    The installed distribution's metadata (:mod:`importlib.metadata`), except in a source
+    checkout (the ``aeroshell`` package folder has the repository's ``pyproject.toml`` beside
+    it), where that file's version is the one of the code imported, even if another aeroshell
+    is installed in the environment; ``"unknown"`` if neither is there.
+    """
+    from importlib import metadata, resources
+
+    pyproject = Path(str(resources.files("aeroshell"))).parent / "pyproject.toml"
+    if pyproject.is_file():
+        import tomllib
+
+        try:
+            project = tomllib.loads(pyproject.read_text())["project"]
+            if project.get("name") == "aeroshell":
+                return str(project["version"])
+        except (OSError, KeyError, TypeError, tomllib.TOMLDecodeError):
+            pass
     try:
         return metadata.version("aeroshell")
     except metadata.PackageNotFoundError:
-        pass
-    import tomllib
-
-    pyproject = Path(__file__).resolve().parents[1] / "pyproject.toml"
-    try:
-        return str(tomllib.loads(pyproject.read_text())["project"]["version"])
-    except (OSError, KeyError, tomllib.TOMLDecodeError):
         return "unknown"
 
 

@@ -1,14 +1,15 @@
 """Flight cases from TOML: the ``[flight]`` table of a case file -> :class:`FlightConfig`.
 
 The format is documented in docs/trajectory.md. Built-in cases are the TOML files shipped in
-``aeroshell/cases/`` (``pathfinder``, ``msl``, ``human``); they are read as data files found
-next to this package (``<site>/aeroshell/cases``), without importing the ``aeroshell`` package
-(the floor above).
+``aeroshell/cases/`` (``pathfinder``, ``msl``, ``human``); they are package data of the
+``aeroshell`` root package, found with :mod:`importlib.resources` (the same in a wheel, an
+editable install and a source checkout); no module of the floor above is imported.
 """
 
 from __future__ import annotations
 
 import tomllib
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +27,8 @@ from trajectory import (
 )
 from trajectory.fly import BankProfile, EntryState, FlightConfig
 
-CASES_DIR = Path(__file__).resolve().parents[1] / "aeroshell" / "cases"
+#: The built-in case files: package data of the root package (``aeroshell/cases``).
+CASES_DIR = Path(str(resources.files("aeroshell").joinpath("cases")))
 PLANETS = {"mars": planet.MARS, "mars-pathfinder-frame": planet.MARS_PATHFINDER_FRAME,
            "mars-spherical": planet.MARS.spherical()}
 SHAPES = {"SphereCone": shapes.SphereCone, "pathfinder_like": shapes.pathfinder_like,

@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 import tomllib
 from importlib import resources
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -116,7 +117,8 @@ def test_site_and_ground_altitude_together_are_refused():
 
 def test_every_built_in_case_names_its_site_and_source():
     files = [flight_case.CASES_DIR / f"{n}.toml" for n in flight_case.names()]
-    files += [p for p in (flight_case.CASES_DIR.parents[1] / "studies" / "cases").glob("*.toml")]
+    studies_cases = Path(str(resources.files("studies").joinpath("cases")))
+    files += sorted(studies_cases.glob("*.toml"))
     assert len(files) >= 6
     for p in files:
         f = tomllib.loads(p.read_text())["flight"]
