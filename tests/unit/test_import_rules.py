@@ -279,3 +279,9 @@ def test_no_module_imports_itself_round_a_circle():
 
 def test_the_circle_check_finds_a_circle():
     assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+
+
+def test_every_top_level_package_is_a_floor():
+    """A new top-level package would install as a top-level name again (and collide)."""
+    tops = {d.name for d in ROOT.iterdir() if (d / "__init__.py").is_file()}
+    assert tops == {"aeroshell", *FLOORS}
