@@ -5,7 +5,7 @@ Definition of "wetted"
 The **wetted area** at an attitude ``(alpha, beta)`` is the area the freestream impacts in
 Newtonian flow: the faces whose outward normal ``n`` faces the flow (``n . v < 0``, i.e.
 positive local inclination ``delta``, ``sin delta = -n . v``) and that no other part of the
-body screens from it (the same occlusion rays as :func:`aero.panel.surface_cp`). It is the
+body screens from it (the same occlusion rays as :func:`aeroshell.aero.panel.surface_cp`). It is the
 area carrying ``Cp > 0`` in the Newtonian models. A partly occluded face counts with its
 exposed fraction. ``min_inclination`` (rad) optionally counts only faces inclined more than
 that to the flow (a stricter "wetted" used to probe other definitions; default 0).
@@ -29,9 +29,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from aero import flow, occlusion, panel
-from geometry import validate
+from aeroshell.aero import flow, occlusion, panel
+from aeroshell.geometry import validate
 
 
 @dataclass(frozen=True)
@@ -123,7 +122,7 @@ def areas_at(mesh, alpha: float, beta: float = 0.0, *, shadow: str = "occlusion"
 
     See the module notes for the definitions.
     """
-    from geometry.properties import face_regions
+    from aeroshell.geometry.properties import face_regions
 
     frac = wetted_fraction(mesh, alpha, beta, shadow=shadow, min_inclination=min_inclination,
                            samples=samples)

@@ -1,7 +1,7 @@
 """Shape calibration: the value of one shape parameter that gives a target L/D at a target alpha.
 
 Works for any frozen parameter dataclass with a ``build(max_edge)`` method (every family in
-:mod:`geometry.shapes`) and any numeric field of it: the shape is rebuilt with
+:mod:`aeroshell.geometry.shapes`) and any numeric field of it: the shape is rebuilt with
 ``dataclasses.replace(base, **{parameter: value})``, meshed, and its L/D computed by the panel
 solver. The bracket is first sampled (``samples`` values) to find the reachable L/D range; a
 target outside it is refused with a message giving that range. Inside it, Brent's method runs
@@ -19,9 +19,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from aero import panel
-from geometry import validate
+from aeroshell.aero import panel
+from aeroshell.geometry import validate
 
 
 @dataclass(frozen=True)
@@ -110,7 +109,7 @@ def _check_parameter(base, parameter: str) -> None:
 def lift_to_drag(shape, alpha: float, beta: float = 0.0, mach: float = np.inf,
                  max_edge: float | None = None, **aero) -> dict:
     """Coefficients (including ``LD``) of ``shape`` meshed at ``max_edge`` (m) at ``alpha``,
-    ``beta`` (rad) and ``mach``; ``aero`` goes to :func:`aero.panel.coefficients`."""
+    ``beta`` (rad) and ``mach``; ``aero`` goes to :func:`aeroshell.aero.panel.coefficients`."""
     mesh = shape.build(max_edge)
     return panel.coefficients(mesh, alpha, beta, mach, **aero)
 
@@ -134,7 +133,7 @@ def calibrate(
     Parameters
     ----------
     base
-        A shape dataclass instance (e.g. :class:`geometry.shapes.Ellipsled`); the other
+        A shape dataclass instance (e.g. :class:`aeroshell.geometry.shapes.Ellipsled`); the other
         fields are kept.
     parameter
         Name of the numeric field to vary (e.g. ``"nose_fineness"``).

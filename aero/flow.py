@@ -27,8 +27,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-
-from geometry import validate
+from aeroshell.geometry import validate
 
 #: Below this freestream Mach number the hypersonic models warn (:class:`HypersonicWarning`).
 MACH_WARN = 5.0

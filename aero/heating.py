@@ -1,13 +1,13 @@
 """Aerothermal environment on a triangle mesh: stagnation and acreage convective heating.
 
-The friendly layer around :mod:`aero.heating_kernels`. The method (``docs/heating.md``) follows
-section III.C.1 of the paper (CBAERO-style engineering relations):
+The friendly layer around :mod:`aeroshell.aero.heating_kernels`. The method (``docs/heating.md``)
+follows section III.C.1 of the paper (CBAERO-style engineering relations):
 
 1. **Edge conditions.** Surface pressure from the modified-Newtonian ``Cp = Cp_max (n.v)^2``
    (back faces shadowed); edge state by isentropic expansion of a perfect gas from the
    post-normal-shock stagnation state. The gas constant is Mars CO2's (:data:`GAS_CONSTANT`);
-   the ratio of specific heats is the vehicle's :class:`aero.flow.Gas` (1.29, frozen cold CO2)
-   unless ``gamma_eff`` sets an effective shock-layer value (1.1-1.2 mimic the dissociating
+   the ratio of specific heats is the vehicle's :class:`aeroshell.aero.flow.Gas` (1.29, frozen cold
+   CO2) unless ``gamma_eff`` sets an effective shock-layer value (1.1-1.2 mimic the dissociating
    equilibrium CO2 of a 4-7 km/s entry: the edge temperatures then come out at 2000-4000 K
    instead of a frozen gas's 5000-14000 K).
 2. **Stagnation point.** Found on the mesh (the windward face most normal to the flow).
@@ -33,11 +33,10 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from aero import flow
-from aero import heating_kernels as hk
-from aero.flow import Gas
-from geometry import validate
+from aeroshell.aero import flow
+from aeroshell.aero import heating_kernels as hk
+from aeroshell.aero.flow import Gas
+from aeroshell.geometry import validate
 
 #: Sutton-Graves constant for Mars (CO2) (kg^0.5/m): Sutton & Graves, NASA TR R-376 (1971).
 K_SUTTON_GRAVES_MARS = 1.9027e-4
@@ -51,7 +50,7 @@ SUTHERLAND_CO2 = (1.370e-5, 273.0, 222.0)
 PRANDTL_CO2 = 0.75
 #: Tauber-Sutton Mars constants: q_rad [W/cm^2] = C Rn^a rho^b f(V).
 TAUBER_SUTTON_MARS = (2.35e4, 0.526, 1.19)
-#: Ancestors a graph path is straightened over (:func:`aero.heating_kernels.straighten`).
+#: Ancestors a graph path is straightened over (:func:`aeroshell.aero.heating_kernels.straighten`).
 STRAIGHTEN_HOPS = 48
 #: Longest shortcut of the straightening, in face sizes (sqrt of the mean face area).
 STRAIGHTEN_CHORD = 64.0
@@ -95,7 +94,7 @@ def sutton_graves_mars(density: float, velocity: float, nose_radius: float) -> f
 def _tauber_sutton_table() -> tuple[np.ndarray, np.ndarray]:
     from importlib import resources
 
-    text = (resources.files("aero") / "data" / "tauber_sutton_mars.csv").read_text()
+    text = (resources.files("aeroshell.aero") / "data" / "tauber_sutton_mars.csv").read_text()
     rows = [ln.split(",") for ln in text.splitlines()
             if ln and not ln.startswith("#") and not ln.startswith("velocity")]
     tab = np.array(rows, dtype=float)
@@ -152,7 +151,7 @@ class HeatingOptions:
         validate.choice("regime", self.regime, REGIMES)
         validate.choice("edge", self.edge, EDGE_MODELS)
         if not isinstance(self.gas, Gas):
-            raise ValueError(f"gas must be an aero.flow.Gas, got {type(self.gas).__name__}")
+            raise ValueError(f"gas must be an aeroshell.aero.flow.Gas, got {type(self.gas).__name__}")
         if self.gamma_eff is not None:
             validate.in_range("gamma_eff", self.gamma_eff, 1.0, 5.0 / 3.0, low_open=True)
         validate.in_range("temperature", self.temperature, 50.0, 1000.0, "K")
@@ -192,7 +191,7 @@ class FlowGeometry:
     w : (F,) Newtonian impact weight ``(n.v)^2`` on windward faces, 0 elsewhere
     x : (F,) geodesic running length from the stagnation point (m; inf if unreachable)
     r : (F,) distance from the stagnation streamline (m)
-    order, pred : path tree (see :mod:`aero.heating_kernels`)
+    order, pred : path tree (see :mod:`aeroshell.aero.heating_kernels`)
     """
 
     direction: np.ndarray
@@ -241,9 +240,8 @@ def _mesh_cache(mesh, name: str) -> dict:
 def flow_geometry(mesh, alpha: float, beta: float = 0.0) -> FlowGeometry:
     """Stagnation point, impact weights, running lengths and the path tree at ``(alpha,
     beta)`` (rad). ``ValueError`` if no face faces the flow."""
+    from aeroshell.aero import occlusion
     from scipy.sparse import csgraph
-
-    from aero import occlusion
 
     validate.in_range("alpha", alpha, -math.pi, math.pi, "rad")
     validate.in_range("beta", beta, -0.5 * math.pi, 0.5 * math.pi, "rad")
@@ -544,7 +542,7 @@ def surface_heating(mesh, density: float, velocity: float, alpha: float, beta: f
     """
     opt = HeatingOptions() if options is None else options
     if not isinstance(opt, HeatingOptions):
-        raise ValueError("options must be an aero.heating.HeatingOptions")
+        raise ValueError("options must be an aeroshell.aero.heating.HeatingOptions")
     rho, v, notes = check_condition(density, velocity, opt)
     geo = flow_geometry(mesh, alpha, beta)
     rn = opt.nose_radius if opt.nose_radius is not None else effective_nose_radius(mesh, geo)

@@ -12,7 +12,7 @@ Notation (float64 arrays unless said otherwise; SI units)
     Faces in increasing running length, and each face's predecessor on its path from the
     stagnation face (``-1`` for the stagnation face and faces the path never reaches).
 
-The physics is documented in :mod:`aero.heating` and ``docs/heating.md``.
+The physics is documented in :mod:`aeroshell.aero.heating` and ``docs/heating.md``.
 """
 
 from __future__ import annotations

@@ -3,7 +3,8 @@
 A :class:`HeatingDatabase` is a pandas frame (one row per condition, :data:`COLUMNS`) plus a
 ``meta`` dict (mesh hash, options, nose radius, grid, software), written to Parquet with the
 metadata in the schema (key ``aeroshell-heating``) or to a plain CSV with the metadata in its
-sidecar ``<name>.csv.json`` (:mod:`geometry.files`), like :class:`aero.table.AeroTable`.
+sidecar ``<name>.csv.json`` (:mod:`aeroshell.geometry.files`), like
+:class:`aeroshell.aero.table.AeroTable`.
 
 The grid is uniform in ``ln rho`` and ``ln V`` so that a trajectory can interpolate
 ``ln q`` bilinearly inside its numba loop (:meth:`HeatingDatabase.flight_grid`); the default
@@ -21,11 +22,10 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-
-from aero import flow
-from aero import heating as ht
-from aero import heating_kernels as hk
-from geometry import validate
+from aeroshell.aero import flow
+from aeroshell.aero import heating as ht
+from aeroshell.aero import heating_kernels as hk
+from aeroshell.geometry import validate
 
 #: Columns of :attr:`HeatingDatabase.frame`.
 COLUMNS = ("density", "velocity", "alpha_deg", "q_stagnation", "q_peak", "q_radiative",
@@ -137,7 +137,7 @@ class HeatingDatabase:
     def write(self, path) -> Path:
         """Write ``.parquet`` (metadata in the schema) or ``.csv`` (metadata in the sidecar
         ``<name>.csv.json``) atomically; returns the path."""
-        from geometry.files import write_frame
+        from aeroshell.geometry.files import write_frame
 
         p = Path(path)
         if p.suffix.lower() not in (".parquet", ".csv"):
@@ -150,7 +150,7 @@ class HeatingDatabase:
 
 def read_database(path) -> HeatingDatabase:
     """Load a file written by :meth:`HeatingDatabase.write` (``ValueError`` otherwise)."""
-    from geometry.files import read_frame
+    from aeroshell.geometry.files import read_frame
 
     p = Path(path)
     if not p.is_file():
@@ -192,7 +192,7 @@ def build_database(mesh, alpha_deg, density=None, velocity=None, beta_deg: float
     density, velocity : grids (kg/m^3, m/s), each uniform in its logarithm; default
         :func:`default_grid` (1e-7..1e-1 kg/m^3, 500..7500 m/s)
     beta_deg : sideslip (deg)
-    options : :class:`aero.heating.HeatingOptions`
+    options : :class:`aeroshell.aero.heating.HeatingOptions`
     progress : optional callable ``progress(done, total)``
     """
     opt = ht.HeatingOptions() if options is None else options
@@ -246,7 +246,7 @@ def build_database(mesh, alpha_deg, density=None, velocity=None, beta_deg: float
             "peak_z": centroids[face, 2], "valid": valid}))
         if progress is not None:
             progress(k + 1, a.size)
-    from aero import occlusion
+    from aeroshell.aero import occlusion
 
     meta = {"mesh_hash": occlusion.mesh_hash(mesh), "n_faces": int(len(mesh.faces)),
             "options": opt.as_dict(), "nose_radius": rn_used, "beta_deg": float(beta_deg),

@@ -1,6 +1,6 @@
 """A plain numpy implementation of the Newtonian sums, for tests and benchmarks.
 
-Same inputs and outputs as :func:`aero.kernels.newtonian_sums`, vectorised over faces and
+Same inputs and outputs as :func:`aeroshell.aero.kernels.newtonian_sums`, vectorised over faces and
 directions (directions in blocks, so that the ``D x F`` work array stays below ~64 MB).
 """
 
@@ -10,7 +10,7 @@ import numpy as np
 
 
 def newtonian_sums(nt, g6, dirs, occ_ptr, occ_idx, occ_frac, block_bytes=64 << 20):
-    """See :func:`aero.kernels.newtonian_sums`."""
+    """See :func:`aeroshell.aero.kernels.newtonian_sums`."""
     normals = nt.T
     g = g6.T  # (F, 6) views
     nf = normals.shape[0]

@@ -4,7 +4,7 @@ cached on the mesh per flow direction; with the per-face arrays the panel solver
 rays share (:func:`_prepared`, cached on the mesh) and :func:`mesh_hash`.
 
 A mesh that is convex cannot occlude itself: no rays are cast for it. The pressure models
-and coefficients that use these are :mod:`aero.panel` (``shadow="occlusion"``).
+and coefficients that use these are :mod:`aeroshell.aero.panel` (``shadow="occlusion"``).
 """
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ class _Prepared:
         self.nt = np.ascontiguousarray(self.normals.T)  # (3, F) for the kernels
         rxn = np.cross(self.centroids, self.normals)
         self.g = np.ascontiguousarray(np.vstack([self.nt, rxn.T]) * self.areas[None, :])
-        from geometry.properties import signed_volume
+        from aeroshell.geometry.properties import signed_volume
 
         if signed_volume(mesh) < 0.0 and mesh.is_watertight:
             raise ValueError(
@@ -72,7 +72,7 @@ class _Prepared:
     def convex(self) -> bool:
         """Whether the mesh is convex (computed when first needed: occlusion)."""
         if self._convex is None:
-            from geometry.properties import is_convex
+            from aeroshell.geometry.properties import is_convex
 
             self._convex = is_convex(self._mesh())
         return self._convex

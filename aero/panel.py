@@ -1,8 +1,8 @@
 """Panel aerodynamics of a triangle mesh: per-face Cp, forces and moments, sweeps.
 
-The friendly layer around :mod:`aero.kernels`: it takes a :class:`trimesh.Trimesh` (body axes of
-the README: nose at the origin, ``x`` aft, ``z`` up), flow conditions in radians and a
-:class:`aero.flow.Gas`, and returns coefficients with the README signs.
+The friendly layer around :mod:`aeroshell.aero.kernels`: it takes a :class:`trimesh.Trimesh` (body
+axes of the README: nose at the origin, ``x`` aft, ``z`` up), flow conditions in radians and a
+:class:`aeroshell.aero.flow.Gas`, and returns coefficients with the README signs.
 
 Pressure models (``model=``)
 ----------------------------
@@ -10,7 +10,8 @@ Pressure models (``model=``)
     ``Cp = 2 sin^2 d`` on windward faces, ``d`` the inclination of the face to the freestream
     (``sin d = -n.v``).
 ``"modified-newtonian"`` (default)
-    ``Cp = Cp_max sin^2 d``, ``Cp_max`` from the Rayleigh pitot relation (:func:`aero.flow.cp_max`).
+    ``Cp = Cp_max sin^2 d``, ``Cp_max`` from the Rayleigh pitot relation
+    (:func:`aeroshell.aero.flow.cp_max`).
 ``"tangent-wedge"``
     HABP-style: tangent wedge (weak oblique shock, blended to ``Cp_max`` beyond detachment) on
     windward faces, Prandtl-Meyer expansion from the freestream on leeward faces (0 at M = inf).
@@ -30,7 +31,7 @@ Shadow (``shadow=``) and shadowed pressure (``base=``)
     ``-v``: the hidden fraction of a face is the fraction of its sample rays that hit the body.
     Results are cached on the mesh per flow direction. A mesh that trimesh finds convex
     cannot occlude itself, so no rays are cast for it (``occlusion == backface`` exactly).
-    The rays and their cache are :mod:`aero.occlusion`.
+    The rays and their cache are :mod:`aeroshell.aero.occlusion`.
 Shadowed area carries ``Cp = 0`` by default (``base="zero"``: freestream pressure, the
 Newtonian convention); ``"vacuum"`` (``-2/(gamma M^2)``) and ``"one-over-m2"`` (``-1/M^2``)
 are base-pressure options. In the Prandtl-Meyer models (tangent-wedge, tangent-cone,
@@ -50,13 +51,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from aeroshell.aero import flow, kernels
+from aeroshell.aero.flow import Gas
+from aeroshell.aero.occlusion import _check_mesh, _occlusion_rows, _prepared, occluded_faces
+from aeroshell.geometry import validate
 
-from aero import flow, kernels
-from aero.flow import Gas
-from aero.occlusion import _check_mesh, _occlusion_rows, _prepared, occluded_faces
-from geometry import validate
-
-#: Keys of :func:`coefficients` (and columns of an :class:`aero.table.AeroTable` after the
+#: Keys of :func:`coefficients` (and columns of an :class:`aeroshell.aero.table.AeroTable` after the
 #: condition columns).
 COEFFICIENTS = ("CA", "CY", "CN", "CD", "CS", "CL", "Cl", "Cm", "Cn", "LD")
 
@@ -132,7 +132,7 @@ def _check_flow(alpha, beta, model, gas, shadow, base):
     validate.in_range("beta", beta, -0.5 * math.pi, 0.5 * math.pi, "rad")
     flow.model_code(model)
     if not isinstance(gas, Gas):
-        raise ValueError(f"gas must be an aero.flow.Gas, got {type(gas).__name__}")
+        raise ValueError(f"gas must be an aeroshell.aero.flow.Gas, got {type(gas).__name__}")
     validate.choice("shadow", shadow, SHADOWS)
     validate.choice("base", base, flow.BASES)
 
@@ -251,7 +251,7 @@ def sweep(
     mv = np.array([flow.check_mach(x) for x in mv])
     ref = reference_of(mesh) if reference is None else reference
     if not isinstance(ref, Reference):
-        raise ValueError(f"reference must be an aero.panel.Reference, got {type(ref).__name__}")
+        raise ValueError(f"reference must be an aeroshell.aero.panel.Reference, got {type(ref).__name__}")
     prep = _prepared(mesh)
 
     bb, aa = np.meshgrid(b, a, indexing="ij")  # direction d = ib * na + ia

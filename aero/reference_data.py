@@ -21,7 +21,7 @@ def pathfinder_cd() -> pd.DataFrame:
     DataFrame with columns ``mach``, ``kn`` (Knudsen number) and ``cd`` (drag coefficient
     on the 5.526 m² reference area), one row per table entry.
     """
-    text = (resources.files("aero") / "data" / "pathfinder_cd_flight.txt").read_text()
+    text = (resources.files("aeroshell.aero") / "data" / "pathfinder_cd_flight.txt").read_text()
     rows = []
     mach = np.nan
     for line in text.splitlines()[1:]:

@@ -1,11 +1,11 @@
 """Aerodynamic databases: :class:`AeroTable` over alpha, beta and Mach; CSV / Parquet files.
 
 A table is a pandas frame with the columns :data:`COLUMNS` (angles in degrees at this edge,
-``mach`` may be ``inf``), the :class:`aero.panel.Reference` it was made for, and a ``meta``
-dict (mesh hash, model, gas, shadow, base pressure, software version). Files keep all three:
-Parquet in the schema metadata (key ``aeroshell``), a CSV (plain, ``pandas.read_csv`` reads
-it) in its sidecar ``<name>.csv.json`` (:mod:`geometry.files`; a CSV written before the sidecar,
-with a first line ``# aeroshell-table {json}``, still reads).
+``mach`` may be ``inf``), the :class:`aeroshell.aero.panel.Reference` it was made for, and a
+``meta`` dict (mesh hash, model, gas, shadow, base pressure, software version). Files keep all
+three: Parquet in the schema metadata (key ``aeroshell``), a CSV (plain, ``pandas.read_csv`` reads
+it) in its sidecar ``<name>.csv.json`` (:mod:`aeroshell.geometry.files`; a CSV written before the
+sidecar, with a first line ``# aeroshell-table {json}``, still reads).
 
 Stability derivatives (:func:`stability_derivatives`) are per radian.
 """
@@ -19,11 +19,10 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-
-from aero import flow, occlusion, panel
-from aero.flow import Gas
-from aero.panel import COEFFICIENTS, Reference
-from geometry import validate
+from aeroshell.aero import flow, occlusion, panel
+from aeroshell.aero.flow import Gas
+from aeroshell.aero.panel import COEFFICIENTS, Reference
+from aeroshell.geometry import validate
 
 #: Columns of :attr:`AeroTable.frame`, in order.
 COLUMNS = ("alpha_deg", "beta_deg", "mach") + COEFFICIENTS
@@ -55,7 +54,7 @@ class AeroTable:
         if missing:
             raise ValueError(f"AeroTable frame is missing columns {missing}")
         if not isinstance(self.reference, Reference):
-            raise ValueError("AeroTable reference must be an aero.panel.Reference")
+            raise ValueError("AeroTable reference must be an aeroshell.aero.panel.Reference")
 
     def __len__(self) -> int:
         return len(self.frame)
@@ -95,7 +94,7 @@ class AeroTable:
 
     def write(self, path) -> Path:
         """Write ``.csv`` or ``.parquet`` (chosen by suffix) atomically; returns the path."""
-        from geometry.files import write_frame
+        from aeroshell.geometry.files import write_frame
 
         p = Path(path)
         suffix = p.suffix.lower()
@@ -106,7 +105,7 @@ class AeroTable:
 
 def read_table(path) -> AeroTable:
     """Load a file written by :meth:`AeroTable.write` (``ValueError`` if it is not one)."""
-    from geometry.files import read_frame
+    from aeroshell.geometry.files import read_frame
 
     p = Path(path)
     if not p.is_file():
@@ -207,7 +206,7 @@ def build_table(
     mach
         Freestream Mach numbers (-), >= 1 (warns below 5), ``inf`` allowed.
     model, gas, reference, shadow, base, samples
-        As in :func:`aero.panel.coefficients`.
+        As in :func:`aeroshell.aero.panel.coefficients`.
     progress
         Show a tqdm bar on stderr.
     """
@@ -281,7 +280,8 @@ def derivatives_at(
     **kwargs,
 ) -> dict:
     """``Cm_alpha``, ``Cn_beta``, ``Cl_beta`` (per rad) at one condition by central differences
-    of the solver (step ``step`` rad). ``kwargs`` go to :func:`aero.panel.coefficients`."""
+    of the solver (step ``step`` rad). ``kwargs`` go to
+    :func:`aeroshell.aero.panel.coefficients`."""
     step = validate.positive("step", step, "rad")
     cp = panel.coefficients
     am = cp(mesh, alpha - step, beta, mach, **kwargs)

@@ -6,14 +6,15 @@ aft, ``z`` up; ``Cm`` positive nose-up, static stability ``Cm_alpha < 0`` (per r
 Trim angle for a CG
     :func:`trim_points` finds every angle of attack in a range where ``Cm`` about the CG
     vanishes (a sign change on a 1-degree grid, refined by Brent's method on the panel solver,
-    or by linear interpolation of an :class:`aero.table.AeroTable`), with ``Cm_alpha`` at trim
-    and the stability flag. A CG off the symmetry plane (``y != 0``) also needs a sideslip:
+    or by linear interpolation of an :class:`aeroshell.aero.table.AeroTable`), with ``Cm_alpha`` at
+    trim and the stability flag. A CG off the symmetry plane (``y != 0``) also needs a sideslip:
     each trim is then refined to ``Cm = Cn = 0`` in ``(alpha, beta)``. :func:`trim_angle`
     picks the statically stable trim nearest to zero angle of attack.
 
 CG trim line for a trim angle
-    :func:`trim_line` (:mod:`aero.trim_line`, re-exported here) gives the CGs that trim at
-    one angle of attack; the coefficients both work from are :mod:`aero.trim_coefficients`.
+    :func:`trim_line` (:mod:`aeroshell.aero.trim_line`, re-exported here) gives the CGs that trim at
+    one angle of attack; the coefficients both work from are
+    :mod:`aeroshell.aero.trim_coefficients`.
 """
 
 from __future__ import annotations
@@ -22,20 +23,20 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from aeroshell.aero import panel
+from aeroshell.aero.panel import Reference
 
-from aero import panel
-from aero.panel import Reference
-
-# aero.trim_coefficients and aero.trim_line: re-exported, importable from here as before.
-from aero.trim_coefficients import (
+# aeroshell.aero.trim_coefficients and aeroshell.aero.trim_line: re-exported, importable from here
+# as before.
+from aeroshell.aero.trim_coefficients import (
     STEP,
     _aero_kw,
     _check_table_alpha,
     _table_curve,
     moments_about,
 )
-from aero.trim_line import TrimLine, _inside_intervals, trim_line  # noqa: F401 - tests check it
-from geometry import validate
+from aeroshell.aero.trim_line import TrimLine, _inside_intervals, trim_line  # noqa: F401 - tests check it
+from aeroshell.geometry import validate
 
 __all__ = [
     "DEFAULT_RANGE",
@@ -153,7 +154,7 @@ def trim_points(
     Parameters
     ----------
     source
-        A mesh (the panel solver is run) or an :class:`aero.table.AeroTable`.
+        A mesh (the panel solver is run) or an :class:`aeroshell.aero.table.AeroTable`.
     cg
         Centre of gravity (m, body axes), three numbers. With a mesh source (or ``mesh``
         given) it must lie inside the body.
@@ -165,7 +166,7 @@ def trim_points(
     mesh
         The body, for the inside check when ``source`` is a table.
     reference
-        Reference values for a mesh source (default :func:`aero.panel.reference_of`).
+        Reference values for a mesh source (default :func:`aeroshell.aero.panel.reference_of`).
     solve_beta
         Also solve for the sideslip that zeroes ``Cn`` (mesh source only). Default: when
         the CG is off the symmetry plane (``|y| > 1e-9 L``).

@@ -1,8 +1,8 @@
 """The coefficients trim works from: moments moved to a CG (:func:`moments_about`), an
-:class:`aero.table.AeroTable`'s coefficients and their alpha slopes interpolated at one angle,
-the aerodynamic options passed on to the panel solver, and the central-difference step of
-``Cm_alpha`` (:data:`STEP`). Shared by :mod:`aero.trim` (trim angles) and
-:mod:`aero.trim_line` (CG trim lines).
+:class:`aeroshell.aero.table.AeroTable`'s coefficients and their alpha slopes interpolated at one
+angle, the aerodynamic options passed on to the panel solver, and the central-difference step of
+``Cm_alpha`` (:data:`STEP`). Shared by :mod:`aeroshell.aero.trim` (trim angles) and
+:mod:`aeroshell.aero.trim_line` (CG trim lines).
 
 Radians inside; moments with the README signs, about the reference's moment point unless
 moved.
@@ -13,9 +13,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from aero import panel
-from aero.panel import Reference
+from aeroshell.aero import panel
+from aeroshell.aero.panel import Reference
 
 __all__ = ["STEP", "moments_about"]
 

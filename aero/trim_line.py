@@ -32,11 +32,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from aero import panel
-from aero.panel import Reference
-from aero.trim_coefficients import STEP, _aero_kw, _table_at, _table_slope, moments_about
-from geometry import validate
+from aeroshell.aero import panel
+from aeroshell.aero.panel import Reference
+from aeroshell.aero.trim_coefficients import STEP, _aero_kw, _table_at, _table_slope, moments_about
+from aeroshell.geometry import validate
 
 __all__ = ["TrimLine", "trim_line"]
 
@@ -195,10 +194,10 @@ def trim_line(
         Number of points along the inside of the line (>= 2).
     table
         Take the coefficients (and their alpha slopes) from this
-        :class:`aero.table.AeroTable` instead of running the solver; an ``alpha`` outside
+        :class:`aeroshell.aero.table.AeroTable` instead of running the solver; an ``alpha`` outside
         the table is refused.
     reference
-        Reference values for the solver (default :func:`aero.panel.reference_of`).
+        Reference values for the solver (default :func:`aeroshell.aero.panel.reference_of`).
     **aero
         ``model``, ``gas``, ``shadow``, ``base``, ``samples`` for the panel solver.
 

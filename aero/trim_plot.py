@@ -29,13 +29,12 @@ def outline(mesh) -> np.ndarray:
 
 
 def trim_figure(mesh, line, *, title: str | None = None):
-    """The trim-line figure of ``line`` (:class:`aero.trim.TrimLine`) over the symmetry-plane
-    section of ``mesh`` (m, body frame), as a matplotlib Figure made without pyplot: the
-    stable part of the line coloured by its C_m,alpha (1/rad), the unstable part red.
+    """The trim-line figure of ``line`` (:class:`aeroshell.aero.trim.TrimLine`) over the
+    symmetry-plane section of ``mesh`` (m, body frame), as a matplotlib Figure made without pyplot:
+    the stable part of the line coloured by its C_m,alpha (1/rad), the unstable part red.
     ``title`` defaults to the trim angle."""
+    from aeroshell.geometry.plotting import subplots
     from matplotlib.collections import LineCollection
-
-    from geometry.plotting import subplots
 
     fig, ax = subplots(figsize=(8, 5))
     ax.add_collection(LineCollection(outline(mesh), colors="0.2", linewidths=1.0))
@@ -78,7 +77,7 @@ def trim_figure(mesh, line, *, title: str | None = None):
 
 
 def plot_trim_line(mesh, line, path, *, title: str | None = None, dpi: int = 150) -> Path:
-    """Write :func:`trim_figure` of ``line`` (:class:`aero.trim.TrimLine`) over ``mesh``.
+    """Write :func:`trim_figure` of ``line`` (:class:`aeroshell.aero.trim.TrimLine`) over ``mesh``.
 
     Parameters
     ----------
@@ -97,7 +96,7 @@ def plot_trim_line(mesh, line, path, *, title: str | None = None, dpi: int = 150
     -------
     pathlib.Path
     """
-    from geometry.plotting import save
+    from aeroshell.geometry.plotting import save
 
     p = Path(path)
     if p.suffix.lower() not in (".png", ".pdf", ".svg"):

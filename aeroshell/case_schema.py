@@ -3,9 +3,9 @@ its check before any work (docs/trajectory.md and docs/sizing.md, "Case files").
 
 The top level takes ``description``, ``max_edge`` (m, the meshes' default resolution),
 ``[vehicles.NAME]`` (a shape type and its parameters, ``alpha_trim_deg``, ``max_edge``; an
-``IADVehicle``'s rigid ``body``), ``[flight]`` (:mod:`trajectory.flight_schema`),
-``[sizing]`` and ``[optimisation]`` (:mod:`sizing.case_schema`). An unknown table or key is
-one line with a "did you mean" (``[optimization]`` -> ``[optimisation]``), a wrong type or a
+``IADVehicle``'s rigid ``body``), ``[flight]`` (:mod:`aeroshell.trajectory.flight_schema`),
+``[sizing]`` and ``[optimisation]`` (:mod:`aeroshell.sizing.case_schema`). An unknown table or key
+is one line with a "did you mean" (``[optimization]`` -> ``[optimisation]``), a wrong type or a
 value out of its physical range one line naming the file, the key path and the range::
 
     aeroshell: error: case 'x.toml': [flight.entry] altitude must be a number in
@@ -25,12 +25,12 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from geometry.schema import Setting, Table, check_tree, read_toml
-from sizing import case_schema as ssch
-from trajectory import flight_schema as fsch
+from aeroshell.geometry.schema import Setting, Table, check_tree, read_toml
+from aeroshell.sizing import case_schema as ssch
+from aeroshell.trajectory import flight_schema as fsch
 
 #: The shapes a ``[vehicles.NAME]`` table may name (aeroshell.cases.SHAPE_TYPES), and their
-#: parameters (geometry.shapes; the ranges are the shapes' own).
+#: parameters (aeroshell.geometry.shapes; the ranges are the shapes' own).
 VEHICLE_SHAPES = {
     **fsch.SHAPE_PARAMS,
     "TensionCone": {"diameter": fsch.LENGTH, "attach_radius": fsch.LENGTH,
@@ -134,13 +134,13 @@ def check_study_cases(study, where: str) -> list[Path]:
     Parameters
     ----------
     study
-        A loaded :class:`studies.study.Study`.
+        A loaded :class:`aeroshell.studies.study.Study`.
     where
         The study for the message, e.g. ``"study 's.toml':"``.
     """
     if study.evaluate not in ("size", "dispersion"):
         return []
-    from studies import sizing_cases
+    from aeroshell.studies import sizing_cases
 
     names: list = []
     for table in (study.fixed, *study.cases):
@@ -157,7 +157,7 @@ def check_study_cases(study, where: str) -> list[Path]:
         except ValueError as exc:
             raise ValueError(f"{where} {exc}") from None
         if not checked.inputs:  # neither a file nor a built-in: every case would fail
-            own = sorted(p.stem for p in Path(str(resources.files("studies") / "cases"))
+            own = sorted(p.stem for p in Path(str(resources.files("aeroshell.studies") / "cases"))
                          .glob("*.toml"))
             flights = sorted(p.stem for p in Path(str(resources.files("aeroshell") / "cases"))
                              .glob("*.toml") if p.stem != "baseline")

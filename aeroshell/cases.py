@@ -7,7 +7,7 @@ from importlib import resources
 from pathlib import Path
 
 from aeroshell import case_schema
-from geometry import schema, shapes
+from aeroshell.geometry import schema, shapes
 
 #: Shape types a case may name, and how to make them from the TOML parameters.
 SHAPE_TYPES = {
@@ -35,7 +35,7 @@ class Vehicle:
 @dataclass(frozen=True)
 class Case:
     """A case: its vehicles (may be none) and its other tables as read (``flight``, later
-    ``sizing``; the flight table is read by :func:`trajectory.flight_case.load`)."""
+    ``sizing``; the flight table is read by :func:`aeroshell.trajectory.flight_case.load`)."""
 
     name: str
     description: str

@@ -31,7 +31,7 @@ class UsageError(ValueError):
     """Bad command-line input (exit status 2)."""
 
 
-#: Sphinx roles of the docstrings that serve as descriptions (``:mod:`aero.flow```...).
+#: Sphinx roles of the docstrings that serve as descriptions (``:mod:`aeroshell.aero.flow```...).
 _ROLE = re.compile(r":(?:py:)?(?:mod|func|class|data|meth|attr|exc|obj|ref|doc|const):"
                    r"`~?([^`<]*?)(?:\s*<[^`>]*>)?`")
 #: A literal ````x````; when two or more spaces follow (a column of a flag table) the four
@@ -40,8 +40,9 @@ _LITERAL = re.compile(r"``([^`]+)``( {2,})?")
 
 
 def plain_text(text: str) -> str:
-    """Help text without Sphinx markup: ``:mod:`aero.flow``` -> ``aero.flow``, a double-
-    backquoted literal -> its text (the docstrings of the commands are their descriptions)."""
+    """Help text without Sphinx markup: ``:mod:`aeroshell.aero.flow``` -> ``aeroshell.aero.flow``, a
+    double- backquoted literal -> its text (the docstrings of the commands are their
+    descriptions)."""
     text = _ROLE.sub(lambda m: m.group(1), text)
     return _LITERAL.sub(lambda m: m.group(1) + (m.group(2) + "    " if m.group(2) else ""), text)
 

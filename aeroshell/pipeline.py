@@ -2,8 +2,8 @@
 scale factors → packaging → heating → flights → sizing → browser page, each step a function
 that returns plain results.
 
-Every step writes its files through :func:`geometry.files.atomic_path` (directly or via the
-libraries below it), so an interrupted run leaves no partial file.
+Every step writes its files through :func:`aeroshell.geometry.files.atomic_path` (directly or via
+the libraries below it), so an interrupted run leaves no partial file.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from aeroshell import cases
-from geometry import exchange, shapes
+from aeroshell.geometry import exchange, shapes
 
 #: The paper's numbers the demo reports beside its own (Steinfeldt et al. 2009).
 PAPER = {
@@ -83,7 +83,7 @@ def build_case(case_name: str, out: Path) -> dict[str, Built]:
 def calibrate_ellipsled(base: shapes.Ellipsled, target_ld: float = 0.68, alpha_deg: float = 35.0,
                         max_edge: float = 0.5):
     """The ellipsled's nose fineness for ``target_ld`` at ``alpha_deg`` (Newtonian limit)."""
-    from aero.calibrate import calibrate
+    from aeroshell.aero.calibrate import calibrate
 
     return calibrate(base, "nose_fineness", target_ld, math.radians(alpha_deg),
                      bracket=(0.5, 3.0), max_edge=max_edge)
@@ -95,7 +95,7 @@ DEMO_ALPHA_DEG = tuple(np.arange(-30.0, 61.0, 1.0))
 
 def databases(meshes: dict, out: Path, alpha_deg=DEMO_ALPHA_DEG, mach=DEMO_MACH):
     """Aerodynamic tables (α −30…60° × Mach) written as Parquet under ``out/aero``."""
-    from aero.table import build_table
+    from aeroshell.aero.table import build_table
 
     tables = {}
     for name, mesh in meshes.items():
@@ -107,9 +107,9 @@ def databases(meshes: dict, out: Path, alpha_deg=DEMO_ALPHA_DEG, mach=DEMO_MACH)
 
 def trim_lines(meshes: dict, alphas_deg: dict, out: Path) -> dict:
     """CG trim lines at each vehicle's trim angle: PNG (like the paper's Fig. 2) and CSV."""
-    from aero.trim_line import trim_line
-    from aero.trim_plot import plot_trim_line
-    from geometry.files import atomic_path
+    from aeroshell.aero.trim_line import trim_line
+    from aeroshell.aero.trim_plot import plot_trim_line
+    from aeroshell.geometry.files import atomic_path
 
     lines = {}
     for name, mesh in meshes.items():
@@ -124,8 +124,8 @@ def trim_lines(meshes: dict, alphas_deg: dict, out: Path) -> dict:
 
 def areas_and_factors(blunt_mesh, alpha_blunt_deg, slender_mesh, alpha_slender_deg):
     """Wetted / backshell areas at trim and the slender-body scale factors (Eqs. 3, 5)."""
-    from aero.areas import areas_at
-    from sizing.scale_factors import from_areas
+    from aeroshell.aero.areas import areas_at
+    from aeroshell.sizing.scale_factors import from_areas
 
     blunt = areas_at(blunt_mesh, math.radians(alpha_blunt_deg))
     slender = areas_at(slender_mesh, math.radians(alpha_slender_deg))
@@ -134,7 +134,7 @@ def areas_and_factors(blunt_mesh, alpha_blunt_deg, slender_mesh, alpha_slender_d
 
 def packaging(blunt_mesh, slender_mesh, alpha_slender_deg: float, mass: float = 20_000.0):
     """Packaging densities (Table 2) and the slender body's ballistic coefficient at trim."""
-    from sizing.packaging import ballistic_coefficient_at, enclosed_volume, table2
+    from aeroshell.sizing.packaging import ballistic_coefficient_at, enclosed_volume, table2
 
     volumes = {"sphere_cone": enclosed_volume(blunt_mesh),
                "ellipsled": enclosed_volume(slender_mesh)}
@@ -145,8 +145,8 @@ def packaging(blunt_mesh, slender_mesh, alpha_slender_deg: float, mass: float = 
 def page(views: list[tuple[str, object, float, object]], out: Path):
     """The browser page of the vehicles ``(label, mesh, alpha_deg, trim_line)`` at their trims
     (one self-contained HTML file); ``trim_line`` may be ``None`` to compute it."""
-    from viewer.scene import write_html
-    from viewer.views import vehicle_view
+    from aeroshell.viewer.scene import write_html
+    from aeroshell.viewer.views import vehicle_view
 
     drawn = [vehicle_view(mesh, alpha, label=label, trim="auto" if line is None else line)
              for label, mesh, alpha, line in views]
@@ -157,7 +157,7 @@ def page(views: list[tuple[str, object, float, object]], out: Path):
 def heating(blunt_mesh, alpha_blunt_deg: float) -> dict:
     """The 10 m sphere-cone's surface heating at trim at :data:`FIGURE3_CONDITION` (turbulent,
     the paper's Figure 3 assumption): peak and stagnation heat flux (W/m^2), peak location."""
-    from aero import heating as ht
+    from aeroshell.aero import heating as ht
 
     v, rho = FIGURE3_CONDITION
     r = ht.surface_heating(blunt_mesh, rho, v, math.radians(alpha_blunt_deg), 0.0,
@@ -168,7 +168,7 @@ def heating(blunt_mesh, alpha_blunt_deg: float) -> dict:
 def flights(out: Path) -> dict:
     """Mars Pathfinder flown with its flight-traced drag through the reconstructed atmosphere
     (``flights/pathfinder.parquet``): the summary's peak deceleration and mortar-fire state."""
-    from trajectory import flight_case, fly
+    from aeroshell.trajectory import flight_case, fly
 
     res = fly.fly(flight_case.load("pathfinder"))
     (out / "flights").mkdir(parents=True, exist_ok=True)
@@ -181,8 +181,8 @@ def flights(out: Path) -> dict:
 def sizing(out: Path) -> dict:
     """The MSL case (Table 3) sized as it flies, with a short seeded GA over its bank profile
     (:data:`DEMO_GA`; ``aeroshell size msl`` runs the full one): payload and mass breakdown."""
-    from sizing import flight_sizing as fs
-    from sizing import optimise as op
+    from aeroshell.sizing import flight_sizing as fs
+    from aeroshell.sizing import optimise as op
 
     pop, gens, seed = DEMO_GA
     problem = fs.load("msl")

@@ -6,10 +6,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from aero import flow, panel, table
-from aero import testing as vb
-from geometry import shapes
+from aeroshell.aero import flow, panel, table
+from aeroshell.aero import testing as vb
+from aeroshell.geometry import shapes
 
 
 def rows():

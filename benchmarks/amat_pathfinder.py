@@ -71,8 +71,8 @@ FLIGHT_TIME = 169.6            # s after entry: Pathfinder's parachute mortar fi
 def cd_continuum_table(path: Path = CD_TABLE) -> tuple[np.ndarray, np.ndarray]:
     """``(mach, cd)``: the continuum (Kn < 0.005) rows of the flight CD table, mean per Mach.
 
-    The same rule as ``aero.reference_data.pathfinder_cd_continuum()`` (re-read here because
-    this script cannot import aeroshell in AMAT's venv).
+    The same rule as ``aeroshell.aero.reference_data.pathfinder_cd_continuum()`` (re-read here
+    because this script cannot import aeroshell in AMAT's venv).
     """
     rows: dict[float, list[float]] = {}
     mach = float("nan")

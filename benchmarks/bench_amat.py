@@ -9,8 +9,8 @@ aeroshell. It runs in a virtual environment of its own, through ``benchmarks/ama
 
 Both fly the same case (trajectory/data/README.md): planet-relative entry 7478.63 m/s at
 -13.6499 deg, azimuth 253.15 deg, radius 3522.2 km; 585.3 kg, 5.526 m^2, L/D 0, the continuum
-flight-traced CD(Mach) (``aero.reference_data.pathfinder_cd_continuum()``, handed to AMAT as a
-table), the reconstructed Pathfinder atmosphere, to the parachute mortar fire (169.6 s after
+flight-traced CD(Mach) (``aeroshell.aero.reference_data.pathfinder_cd_continuum()``, handed to AMAT
+as a table), the reconstructed Pathfinder atmosphere, to the parachute mortar fire (169.6 s after
 entry). Printed: each side's peak deceleration (m/s^2) and its time after entry, against the
 flight's 155.38 m/s^2 at 77.52 s; the median wall time of one trajectory (after a warm-up) and
 the ratio AMAT / aeroshell.
@@ -54,8 +54,7 @@ CASE = {
 def _entry_lat_lon() -> tuple[float, float]:
     """Latitude and longitude (deg) at entry interface (t = 38.202 s on the file's axis)."""
     import numpy as np
-
-    from trajectory import atmosphere
+    from aeroshell.trajectory import atmosphere
 
     d = atmosphere.pathfinder_data()
     return (float(np.interp(38.202, d[:, 0], d[:, 3])), float(np.interp(38.202, d[:, 0], d[:, 4])))
@@ -67,7 +66,7 @@ def amat_python() -> str:
 
 def cd_table() -> dict:
     """The continuum flight CD(Mach) as ``{"mach": [...], "cd": [...]}``."""
-    from aero.reference_data import pathfinder_cd_continuum
+    from aeroshell.aero.reference_data import pathfinder_cd_continuum
 
     df = pathfinder_cd_continuum()
     return {"mach": [float(m) for m in df.mach], "cd": [float(c) for c in df.cd]}
@@ -94,20 +93,19 @@ def amat_side(runs: int, cd: dict) -> dict:
 
 
 def aeroshell_side(runs: int, cd: dict) -> dict | None:
-    """The same entry flown by aeroshell (``trajectory.fly.fly_ballistic``), or None if that
-    does not exist yet (issue 8 is being built; the coordinator wires the call at merge).
+    """The same entry flown by aeroshell (``aeroshell.trajectory.fly.fly_ballistic``), or None if
+    that does not exist yet (issue 8 is being built; the coordinator wires the call at merge).
 
     The history frame of a ``FlightResult`` has the columns ``t`` (s after entry) and
     ``deceleration_g`` (Earth g), from which the peak is read the same way as AMAT's.
     """
     try:
-        from trajectory.fly import fly_ballistic
+        from aeroshell.trajectory.fly import fly_ballistic
     except ImportError as exc:
-        print(f"aeroshell side: pending (trajectory.fly.fly_ballistic is not available: {exc})")
+        print(f"aeroshell side: pending (aeroshell.trajectory.fly.fly_ballistic is not available: {exc})")
         return None
     import numpy as np
-
-    from trajectory import planet
+    from aeroshell.trajectory import planet
 
     lat, lon = _entry_lat_lon()
 

@@ -32,7 +32,7 @@ from roof import best_wall as _best  # noqa: E402  (benchmarks/roof.py: best wal
 def _numpy_turbulent(geo, rho, v, opt, cpm):
     """Plain numpy + Python: the same edge state, the two path integrals (Lees and the
     turbulent analogue) walked in a Python loop, Eckert flat plate (the baseline)."""
-    from aero import heating as ht
+    from aeroshell.aero import heating as ht
 
     g, r = opt.gamma, ht.GAS_CONSTANT
     cp = g * r / (g - 1)
@@ -73,11 +73,11 @@ def main() -> int:
     ap.add_argument("--json", default=None)
     args = ap.parse_args()
 
-    from aero import flow
-    from aero import heating as ht
-    from aero import heating_kernels as hk
-    from aero import heating_table as htab
-    from geometry import shapes
+    from aeroshell.aero import flow
+    from aeroshell.aero import heating as ht
+    from aeroshell.aero import heating_kernels as hk
+    from aeroshell.aero import heating_table as htab
+    from aeroshell.geometry import shapes
 
     out = {"machine": machine.describe().removeprefix("machine: ")}
     target = 20_000 if args.quick else 100_000

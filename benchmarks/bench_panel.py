@@ -58,7 +58,7 @@ def _best(fn, repeat=3):
 
 
 def _vehicle(target_faces: int):
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     # faces scale like 1/max_edge^2 on the 10 m sphere-cone (18 880 faces at 0.2 m)
     me = 0.2 * (18880.0 / target_faces) ** 0.5
@@ -66,14 +66,14 @@ def _vehicle(target_faces: int):
 
 
 def _arrays(mesh):
-    from aero import occlusion
+    from aeroshell.aero import occlusion
 
     p = occlusion._prepared(mesh)
     return p.nt, p.g
 
 
 def _dirs(n=91):
-    from aero import flow
+    from aeroshell.aero import flow
 
     a = np.radians(np.linspace(-30.0, 60.0, n))
     return np.ascontiguousarray(flow.freestream_directions(a, np.zeros_like(a)))
@@ -83,7 +83,7 @@ def _dirs(n=91):
 _COMPILE_SNIPPET = r"""
 import time, numpy as np
 t0 = time.perf_counter()
-from aero import kernels
+from aeroshell.aero import kernels
 t1 = time.perf_counter()
 n = np.ones((3, 10)) / 3 ** 0.5
 g = np.ones((6, 10))
@@ -102,7 +102,7 @@ print(t1 - t0, t2 - t1, t3 - t2, t4 - t3)
 
 _MEMORY_SNIPPET = r"""
 import numpy as np
-from aero import kernels, numpy_ref
+from aeroshell.aero import kernels, numpy_ref
 
 
 def status(key):  # kB -> MiB, from /proc/self/status (VmRSS now, VmHWM peak)
@@ -213,8 +213,7 @@ def kernels_at(mesh, mach=(5.0, 10.0), n_dirs=91, quick=False) -> dict:
     """The kernels on one mesh: serial (thread CPU time), two threads (wall), the gather form
     and plain numpy (same process, same arrays), the table kernel; thread-count check."""
     import numba
-
-    from aero import flow, kernels, numpy_ref
+    from aeroshell.aero import flow, kernels, numpy_ref
 
     nt, g = _arrays(mesh)
     nf = nt.shape[1]
@@ -284,9 +283,9 @@ def report_kernels(k: dict, r: dict) -> None:
 
 
 def sweep_vs_numpy(mesh, quick=False) -> dict:
-    """``aero.panel.sweep`` (91 alpha, Newtonian, back-face) against the plain numpy pass
+    """``aeroshell.aero.panel.sweep`` (91 alpha, Newtonian, back-face) against the plain numpy pass
     ``(min(D @ n.T, 0)**2) @ g`` on the same mesh, same process (wall-clock)."""
-    from aero import flow, occlusion, panel
+    from aeroshell.aero import flow, occlusion, panel
 
     alpha = np.radians(np.linspace(-30.0, 60.0, 91))
     panel.sweep(mesh, alpha[:2], model="newtonian", shadow="backface")
@@ -311,8 +310,8 @@ def mesh_preparation(target_faces: int) -> dict:
     code = f"""
 import time
 t0 = time.perf_counter()
-from geometry import shapes, mesh as gmesh
-from aero import occlusion, panel
+from aeroshell.geometry import shapes, mesh as gmesh
+from aeroshell.aero import occlusion, panel
 t1 = time.perf_counter()
 c1 = time.process_time()
 me = 0.2 * (18880.0 / {target_faces}) ** 0.5
@@ -356,7 +355,7 @@ def start_up(demo: bool = False) -> dict:
 
 
 def full_database(mesh, concave=None) -> dict:
-    from aero import table
+    from aeroshell.aero import table
 
     alpha = np.arange(-30.0, 60.0 + 0.5, 1.0)
     mach = [5.0, 6.0, 8.0, 10.0, 15.0, 20.0, 30.0, np.inf]
@@ -413,7 +412,7 @@ def main(argv=None) -> int:
 
     mesh_mid = _vehicle(mid)
     res["sweep"] = w = sweep_vs_numpy(mesh_mid, args.quick)
-    print(f"aero.panel.sweep, {w['faces']} faces x 91 alpha (Newtonian, back-face): "
+    print(f"aeroshell.aero.panel.sweep, {w['faces']} faces x 91 alpha (Newtonian, back-face): "
           f"{w['sweep_s'] * 1e3:.1f} ms vs the numpy pass {w['numpy_pass_s'] * 1e3:.1f} ms: "
           f"{w['ratio']:.1f}x wall; process CPU {w['sweep_cpu_s'] * 1e3:.1f} ms vs "
           f"{w['numpy_pass_cpu_s'] * 1e3:.1f} ms: {w['cpu_ratio']:.1f}x")
@@ -424,7 +423,7 @@ def main(argv=None) -> int:
           f" s: {p['total_s']:.2f} s wall, {p['cpu_s']:.2f} s CPU (imports {p['imports_s']:.2f} s "
           f"apart)")
 
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     concave = shapes.IADVehicle().build(max_edge=None if not args.quick else 2.0)
     res["database"] = d = full_database(mesh_mid, concave)

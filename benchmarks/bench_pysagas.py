@@ -21,7 +21,7 @@ brackets M in [1, 42] (an expansion beyond nu(42) raises), and leeward cells tur
 
 Compared: per-cell Cp (cells that both treat by oblique-shock theory, and all cells), net
 force per dynamic pressure, and time per cell-condition of the solve (PySAGAS: its
-``OPM.solve``; aeroshell: ``aero.panel.sweep`` including its Cp(n.v) table set-up, and the
+``OPM.solve``; aeroshell: ``aeroshell.aero.panel.sweep`` including its Cp(n.v) table set-up, and the
 kernel alone).
 """
 
@@ -77,10 +77,9 @@ print(json.dumps(out))
 
 def run(pysagas_python: str, sections: int, machs, alphas, gamma: float) -> dict:
     import trimesh
-
-    from aero import flow, kernels, occlusion, panel
-    from aero import testing as vb
-    from aero.flow import Gas
+    from aeroshell.aero import flow, kernels, occlusion, panel
+    from aeroshell.aero import testing as vb
+    from aeroshell.aero.flow import Gas
 
     cone = vb.sharp_cone(20.0, 1.0, sections=sections)
     ps = cone.copy()

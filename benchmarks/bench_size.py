@@ -17,9 +17,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import machine  # noqa: E402  (benchmarks/machine.py)
-
-from sizing import flight_sizing as fs
-from sizing import optimise as op
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.sizing import optimise as op
 
 
 def run(case: str, workers: int, population: int, generations: int) -> dict:

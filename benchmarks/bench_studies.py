@@ -28,7 +28,7 @@ import machine  # noqa: E402  (benchmarks/machine.py)
 
 
 def _study(n: int, population: int, generations: int):
-    from studies import study as st
+    from aeroshell.studies import study as st
 
     masses = [20 + 10 * i for i in range(n)]
     return st.Study(name="bench", evaluate="size", seed=1,
@@ -39,9 +39,9 @@ def _study(n: int, population: int, generations: int):
 
 
 def _run(study, kind: str, workers: int, folder: Path) -> dict:
-    from sizing import executors
-    from studies import run as srun
-    from studies.store import Store
+    from aeroshell.sizing import executors
+    from aeroshell.studies import run as srun
+    from aeroshell.studies.store import Store
 
     t0 = time.perf_counter()
     ex = executors.get(kind, workers)
@@ -67,9 +67,9 @@ def main(argv=None) -> dict:
     ap.add_argument("--json", default=None)
     args = ap.parse_args(argv)
 
-    from studies import evaluators
-    from studies import executors as _dask  # noqa: F401 - registers "dask"
-    from studies import study as st
+    from aeroshell.studies import evaluators
+    from aeroshell.studies import executors as _dask  # noqa: F401 - registers "dask"
+    from aeroshell.studies import study as st
 
     print(machine.describe())
     study = _study(args.cases, args.population, args.generations)

@@ -87,7 +87,7 @@ def scipy_pathfinder(cfg, rtol=1e-8):
 
 
 def batch_inputs(cfg, n):
-    from trajectory import segment
+    from aeroshell.trajectory import segment
 
     p = segment.params(cfg.planet, cfg.atmosphere, cfg.aero, segment.Thrust())
     y0 = cfg.entry.state(cfg.planet, cfg.mass)
@@ -101,8 +101,8 @@ def batch_inputs(cfg, n):
 
 
 def run_batch(cfg, y0s, ps, bm, banks, dt):
-    from trajectory import eom, segment
-    from trajectory.eom_batch import integrate_batch
+    from aeroshell.trajectory import eom, segment
+    from aeroshell.trajectory.eom_batch import integrate_batch
 
     a, th, h = cfg.aero, segment.Thrust(), cfg.heating
     atm, atmp = cfg.atmosphere.kernel_arrays
@@ -120,8 +120,7 @@ def main() -> None:
     args = ap.parse_args()
 
     import numba
-
-    from trajectory import flight_case, fly
+    from aeroshell.trajectory import flight_case, fly
 
     pf = flight_case.load("pathfinder")
     msl = flight_case.load("msl")

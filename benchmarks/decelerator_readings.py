@@ -15,11 +15,10 @@ import argparse
 import math
 
 import numpy as np
-
-from sizing import flight_sizing as fs
-from sizing import mass_models as mm
-from sizing import optimise as op
-from studies import sizing_cases as sc
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.sizing import mass_models as mm
+from aeroshell.sizing import optimise as op
+from aeroshell.studies import sizing_cases as sc
 
 SHAPES = {"blunt": "sphere_cone_10m", "slender": "ellipsled_10x30"}
 DEFAULT = ("blunt-40-iad30", "blunt-40-iad30-implied", "blunt-40-srp",

@@ -36,9 +36,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from sizing import flight_sizing as fs  # noqa: E402
-from sizing import optimise as op  # noqa: E402
-from studies import sizing_cases as sc  # noqa: E402
+from aeroshell.sizing import flight_sizing as fs  # noqa: E402
+from aeroshell.sizing import optimise as op  # noqa: E402
+from aeroshell.studies import sizing_cases as sc  # noqa: E402
 
 RESULTS = ROOT / "docs" / "studies_results"
 BLUNT, SLENDER = "sphere_cone_10m", "ellipsled_10x30"

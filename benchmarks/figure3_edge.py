@@ -26,7 +26,8 @@ PAPER_RATIO = 120.93 / 129.05
 
 
 def main() -> int:
-    from aero import heating as ah
+    from aeroshell.aero import heating as ah
+
     from aeroshell.commands import _args
 
     cone = _args.resolve_mesh("sphere_cone_10m")[0]

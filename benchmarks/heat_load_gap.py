@@ -3,8 +3,9 @@
 ``--max-load`` or ``--paper-implied``.
 
 Re-flies optima stored in ``docs/studies_results/paper-trades.csv`` (their design vectors, the
-``x_*`` columns, through the study's ``size`` problem, :func:`studies.sizing_cases.problem`) and
-decomposes each heat load (J/cm^2, the ledger's, integrated to the heatshield's sizing time):
+``x_*`` columns, through the study's ``size`` problem,
+:func:`aeroshell.studies.sizing_cases.problem`) and decomposes each heat load (J/cm^2, the ledger's,
+integrated to the heatshield's sizing time):
 
 - ``Q``: the ledger's heat load, re-flown (``Q_csv`` the stored one: they must agree);
 - ``q_pk``: peak heat flux (W/cm^2); ``t10``: pulse length, time with q above 10 % of the peak
@@ -69,7 +70,7 @@ def _settings(row: dict) -> dict:
 
 
 def _fly(problem, x):
-    from sizing import flight_sizing as fs
+    from aeroshell.sizing import flight_sizing as fs
 
     e = fs.evaluate_design(x, problem, keep=True)
     return e, e.info["flight"], e.info["ledger"]
@@ -79,7 +80,7 @@ def _heating_variant(problem, regime: str, edge: str):
     """The problem's flight with the mesh heating model in another regime / edge model."""
     import dataclasses
 
-    from trajectory import flight_case
+    from aeroshell.trajectory import flight_case
 
     f = problem.flight
     table = {"model": "mesh", "regime": regime}
@@ -106,7 +107,7 @@ _MESHES: dict = {}
 
 
 def _mesh(shape):
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     if shape not in _MESHES:
         _MESHES[shape] = shapes.build(shape, max_edge=shape.reference_length / 40.0)
@@ -121,8 +122,8 @@ def _load_until(h, t_end: float, rate) -> float:
 
 def decompose(row: dict, edge: str = "newtonian") -> dict:
     """The decomposition of one stored optimum's heat load (see the module doc)."""
-    from aero import heating as ah
-    from studies import sizing_cases
+    from aeroshell.aero import heating as ah
+    from aeroshell.studies import sizing_cases
 
     problem = sizing_cases.problem(_settings(row))
     if edge != "newtonian":
@@ -213,8 +214,8 @@ def decompose(row: dict, edge: str = "newtonian") -> dict:
 def envelope(edge: str = "newtonian") -> list[dict]:
     """Heat loads over a grid of entry angles x constant banks that meet the flight
     constraints (deceleration, heat rate, skip altitude; the flight reaching the decelerator)."""
-    from sizing import flight_sizing as fs
-    from studies import sizing_cases
+    from aeroshell.sizing import flight_sizing as fs
+    from aeroshell.studies import sizing_cases
 
     out = []
     for veh, vk, m in (("sphere_cone_10m", 4.0, 60), ("sphere_cone_10m", 6.75, 60),
@@ -252,10 +253,9 @@ def max_load(seed: int = 1, maxiter: int = 15, popsize: int = 10) -> list[dict]:
     """The largest heat load over the design space (entry angle and the eight bank angles, the
     study's bounds) among trajectories meeting the flight constraints, by differential
     evolution (scipy; infeasible designs rejected), with the 30 m IAD."""
+    from aeroshell.sizing import flight_sizing as fs
+    from aeroshell.studies import sizing_cases
     from scipy.optimize import differential_evolution
-
-    from sizing import flight_sizing as fs
-    from studies import sizing_cases
 
     out = []
     for veh, vk, m in MAX_CASES:
@@ -293,7 +293,7 @@ def paper_implied() -> list[dict]:
     """Heat loads implied by the paper's own validation tables: the heatshield row (Eq. 1 +
     Eq. 2, the reading that reproduces Table 4, docs/sizing.md) inverted for Q over a range
     of peak dynamic pressures (Eq. 2's argument, which the paper does not list)."""
-    from sizing import mass_models as mm
+    from aeroshell.sizing import mass_models as mm
 
     out = []
     for name, m_hs, m0, qs in (("Table 4 (MSL class, 6.3 km/s, laminar)", 476.0, 2616.0,

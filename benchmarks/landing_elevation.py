@@ -16,10 +16,10 @@ from __future__ import annotations
 import argparse
 import math
 
-from sizing import flight_sizing as fs
-from sizing import optimise as op
-from studies import sizing_cases
-from trajectory.planet import G0, MARS_PATHFINDER_FRAME
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.sizing import optimise as op
+from aeroshell.studies import sizing_cases
+from aeroshell.trajectory.planet import G0, MARS_PATHFINDER_FRAME
 
 ELEVATIONS = {"msl": (-3682.0, 0.0, 1000.0), "human": (-3682.0, 0.0)}
 TRADES = ({"vehicle": "sphere_cone_10m", "decelerator": "iad30"},

@@ -13,9 +13,9 @@ from __future__ import annotations
 import argparse
 import dataclasses
 
-from sizing import flight_sizing as fs
-from sizing import optimise as op
-from sizing import paper_tables as pt
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.sizing import optimise as op
+from aeroshell.sizing import paper_tables as pt
 
 WHY = {
     ("msl", "descent_propellant"): "site +1 km MOLA: from Mach 0.8 at 2.1 km AGL, Δv ≈ 260 m/s",

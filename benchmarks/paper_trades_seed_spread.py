@@ -34,7 +34,7 @@ CASES = (
 
 def stored_designs(frame):
     """``(case, design)`` per stored row: the study's case (settings, seed) and its x."""
-    from studies import study
+    from aeroshell.studies import study
 
     cases = {c.case_id: c for c in study.expand(study.load("paper-trades"))}
     for _, r in frame.iterrows():
@@ -45,7 +45,7 @@ def stored_designs(frame):
 
 def _ga(job):
     case_id, seed = job
-    from studies import evaluators, study
+    from aeroshell.studies import evaluators, study
 
     case = {c.case_id: c for c in study.expand(study.load("paper-trades"))}[case_id]
     if seed is not None:
@@ -67,7 +67,7 @@ def main(argv=None) -> None:
     ap.add_argument("--case", action="append", help="a case id (default the CI four)")
     ap.add_argument("--no-ga", action="store_true", help="only the re-evaluation")
     a = ap.parse_args(argv)
-    from studies import evaluators
+    from aeroshell.studies import evaluators
 
     frame = pd.read_csv(a.csv)
     t0 = time.perf_counter()
@@ -88,7 +88,7 @@ def main(argv=None) -> None:
           f"{worst['peak_dynamic_pressure']:.1e} relative; {flips} feasibility flips")
     if a.no_ga:
         return
-    from sizing import executors
+    from aeroshell.sizing import executors
 
     stored = frame.set_index("case_id")
     jobs = [(c, s) for c in (a.case or CASES) for s in (None, *a.seeds)]

@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import math
 
-from aero import areas, calibrate, trim
-from geometry import shapes
-from sizing import packaging as pk
-from sizing import scale_factors as sf
+from aeroshell.aero import areas, calibrate, trim
+from aeroshell.geometry import shapes
+from aeroshell.sizing import packaging as pk
+from aeroshell.sizing import scale_factors as sf
 
 
 def _fmt(v) -> str:

@@ -31,9 +31,9 @@ DIAMETERS = (20.0, 30.0, 50.0)
 
 def limits():
     """Rows: site, diameter (m), CD, ground density (kg/m³), speed of sound (m/s), m_max (t)."""
-    from geometry import shapes
-    from studies import sizing_cases
-    from trajectory import atmosphere, planet
+    from aeroshell.geometry import shapes
+    from aeroshell.studies import sizing_cases
+    from aeroshell.trajectory import atmosphere, planet
 
     g = planet.MARS.mu / planet.MARS.radius**2
     atm = atmosphere.pathfinder("areoid")

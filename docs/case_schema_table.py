@@ -3,8 +3,9 @@
 Run from the checkout: ``python docs/case_schema_table.py flight`` (the ``[flight]`` table,
 docs/trajectory.md), ``sizing`` (``[sizing]`` and ``[optimisation]``, docs/sizing.md) or
 ``case`` (the top level and ``[vehicles.NAME]``). The tables are read from
-:mod:`trajectory.flight_schema`, :mod:`sizing.case_schema` and :mod:`aeroshell.case_schema`;
-``tests/unit/test_case_file_schema.py`` checks that the docs hold what this prints.
+:mod:`aeroshell.trajectory.flight_schema`, :mod:`aeroshell.sizing.case_schema` and
+:mod:`aeroshell.case_schema`; ``tests/unit/test_case_file_schema.py`` checks that the docs hold what
+this prints.
 """
 
 from __future__ import annotations
@@ -14,10 +15,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from aeroshell.geometry.schema import Setting, Table, Tables  # noqa: E402
+from aeroshell.sizing import case_schema as scs  # noqa: E402
+from aeroshell.trajectory import flight_schema as fsch  # noqa: E402
+
 from aeroshell import case_schema as acs  # noqa: E402
-from geometry.schema import Setting, Table, Tables  # noqa: E402
-from sizing import case_schema as scs  # noqa: E402
-from trajectory import flight_schema as fsch  # noqa: E402
 
 
 def _rows(path: str, t: Table, note: str = "") -> list[str]:

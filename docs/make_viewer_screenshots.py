@@ -13,10 +13,10 @@ import sys
 import tempfile
 from pathlib import Path
 
+from aeroshell.viewer import browser
 from PIL import Image
 
 from aeroshell.cli import main
-from viewer import browser
 
 DOCS = Path(__file__).resolve().parent
 SHOTS = {

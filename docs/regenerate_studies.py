@@ -13,7 +13,7 @@ and its figures beside it, and records the commit, the machine and the run times
 ``docs/studies_results/manifest.json``. Then it rewrites every generated block of
 :data:`MARKDOWN`, the text between ``<!-- BEGIN generated:NAME -->`` and
 ``<!-- END generated:NAME -->``, from the CSVs (:data:`BLOCKS`; the tables are
-:mod:`studies.tables` and :mod:`studies.headlines`).
+:mod:`aeroshell.studies.tables` and :mod:`aeroshell.studies.headlines`).
 
 - ``--fresh``: delete each study's store first, so every case comes from this code (the
   published results must; a resumed run warns and the manifest counts the resumed cases).
@@ -108,7 +108,7 @@ class Context:
 # ---------------------------------------------------------------------------- the blocks
 
 def _headline_rows(ctx: Context, trades: str = "paper-trades", others=HEADLINE_STUDIES[1:]):
-    from studies import headlines
+    from aeroshell.studies import headlines
 
     f = ctx.frames((trades, *others))
     if f is None or ctx.frame(trades) is None:
@@ -121,7 +121,7 @@ def _headline_rows(ctx: Context, trades: str = "paper-trades", others=HEADLINE_S
 
 def _headlines(trades: str, others=HEADLINE_STUDIES[1:]):
     def render(ctx):
-        from studies import tables
+        from aeroshell.studies import tables
 
         rows = _headline_rows(ctx, trades, others)
         return tables.missing(trades) if rows is None else tables.headlines(rows)
@@ -130,7 +130,7 @@ def _headlines(trades: str, others=HEADLINE_STUDIES[1:]):
 
 def _table(study: str, builder: str):
     def render(ctx):
-        from studies import tables
+        from aeroshell.studies import tables
 
         f = ctx.frame(study)
         return tables.missing(study) if f is None else getattr(tables, builder)(f)
@@ -196,7 +196,7 @@ _READ = ("paper-trades", "ellipsled-scaling", "sensitivity", "fpa-dispersion")
 
 
 def _statement_rows(ctx: Context):
-    from studies import paper_statements as ps
+    from aeroshell.studies import paper_statements as ps
 
     def frames(suffix):
         got = {n: ctx.frame(f"{n}{suffix}") for n in _READ}
@@ -208,13 +208,13 @@ def _statement_rows(ctx: Context):
 
 
 def _statements(ctx: Context) -> str:
-    from studies import paper_statements as ps
+    from aeroshell.studies import paper_statements as ps
 
     return ps.markdown(_statement_rows(ctx), ps.CAUSES)
 
 
 def _statements_tally(ctx: Context) -> str:
-    from studies import paper_statements as ps
+    from aeroshell.studies import paper_statements as ps
 
     t = ps.tally(_statement_rows(ctx))
     return "; ".join(f"{name}: {v['agree']} agree, {v['differ']} differ, "
@@ -330,9 +330,9 @@ def run_study(name: str, quick: bool, runs: Path, results: Path, workers: int,
     """Run (or resume) one study (``base`` under ``reading``, or ``name`` itself), write its
     report, copy its CSV and figures into ``results`` as ``name``; the manifest entry, or
     None when the study file does not exist."""
-    from sizing import executors
-    from studies import report, study
-    from studies import run as srun
+    from aeroshell.sizing import executors
+    from aeroshell.studies import report, study
+    from aeroshell.studies import run as srun
 
     base = base or name
     if base not in study.names():
@@ -374,15 +374,15 @@ def run_study(name: str, quick: bool, runs: Path, results: Path, workers: int,
 
 def render_figures(results: Path, only=None) -> list[str]:
     """Draw every study's figures again from its stored CSV (``results/NAME.csv``) with the
-    shipped plotting code (what ``aeroshell report`` draws: :func:`studies.figures.all_figures`
-    for a ``size`` study, :func:`studies.dispersions.png` for a ``dispersion`` one), into the
-    files named by each study's figure prefix; the manifest's figure lists follow (a figure
-    no study draws any more is removed). Returns the files written. For a change of the
-    figures alone: the numbers do not change, so no study needs to run."""
+    shipped plotting code (what ``aeroshell report`` draws:
+    :func:`aeroshell.studies.figures.all_figures` for a ``size`` study,
+    :func:`aeroshell.studies.dispersions.png` for a ``dispersion`` one), into the files named by
+    each study's figure prefix; the manifest's figure lists follow (a figure no study draws any more
+    is removed). Returns the files written. For a change of the figures alone: the numbers do not
+    change, so no study needs to run."""
     import pandas as pd
-
-    from studies import dispersions, figures, study
-    from studies.report import plot_filename
+    from aeroshell.studies import dispersions, figures, study
+    from aeroshell.studies.report import plot_filename
 
     manifest = json.loads((results / MANIFEST).read_text())
     written = []

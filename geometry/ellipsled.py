@@ -10,10 +10,10 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from geometry import profiles, validate
-from geometry._lazy import trimesh
-from geometry.mesh import from_profile, sections_for
-from geometry.shape_base import _dimension, _edge, _fields
+from aeroshell.geometry import profiles, validate
+from aeroshell.geometry._lazy import trimesh
+from aeroshell.geometry.mesh import from_profile, sections_for
+from aeroshell.geometry.shape_base import _dimension, _edge, _fields
 
 __all__ = ["Ellipsled"]
 

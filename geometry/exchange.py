@@ -2,7 +2,7 @@
 (:func:`export`), with the reference values carried in the file (GLB metadata, a PLY comment,
 a binary STL header).
 
-Files are written without partial files (:func:`geometry.files.atomic_path`).
+Files are written without partial files (:func:`aeroshell.geometry.files.atomic_path`).
 """
 
 from __future__ import annotations
@@ -12,18 +12,18 @@ import os
 from pathlib import Path
 
 import numpy as np
-
-from geometry import validate
-from geometry._lazy import trimesh
-from geometry.files import atomic_path
-from geometry.properties import default_reference, problems
+from aeroshell.geometry import validate
+from aeroshell.geometry._lazy import trimesh
+from aeroshell.geometry.files import atomic_path
+from aeroshell.geometry.properties import default_reference, problems
 
 __all__ = ["EXPORT_FORMATS", "IMPORT_SIZE_RANGE", "REFERENCE_TAG", "export", "load"]
 
 #: Export formats by file suffix.
 EXPORT_FORMATS = {".stl": "stl", ".obj": "obj", ".glb": "glb", ".ply": "ply"}
 
-#: Physical range of an imported body's largest extent, m (as geometry.shape_base.SIZE_RANGE).
+#: Physical range of an imported body's largest extent, m (as
+#: aeroshell.geometry.shape_base.SIZE_RANGE).
 IMPORT_SIZE_RANGE = (1e-3, 1e4)
 #: Key of the reference values written into STL headers and PLY comments by :func:`export`.
 REFERENCE_TAG = "aeroshell-reference"

@@ -1,5 +1,5 @@
 """Inflatable aerodynamic decelerators: the tension-cone shell with its inflated torus
-(:class:`TensionCone`, meridian from :mod:`geometry.tension_cone`) and a rigid body with a
+(:class:`TensionCone`, meridian from :mod:`aeroshell.geometry.tension_cone`) and a rigid body with a
 tension cone attached (:class:`IADVehicle`, the paper's Figure 5).
 
 Lengths in metres; angles in degrees, in the fields whose names end in ``_deg``.
@@ -12,15 +12,21 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from geometry import profiles, validate
-from geometry import tension_cone as tc
-from geometry._lazy import trimesh
-from geometry.ellipsled import Ellipsled
-from geometry.mesh import from_profile, sections_for
-from geometry.profiles import Segment
-from geometry.shape_base import SIZE_RANGE, _dimension, _edge, _fields, _RoundReference, _secondary
-from geometry.sphere_cone import SphereCone, pathfinder_like
+from aeroshell.geometry import profiles, validate
+from aeroshell.geometry import tension_cone as tc
+from aeroshell.geometry._lazy import trimesh
+from aeroshell.geometry.ellipsled import Ellipsled
+from aeroshell.geometry.mesh import from_profile, sections_for
+from aeroshell.geometry.profiles import Segment
+from aeroshell.geometry.shape_base import (
+    SIZE_RANGE,
+    _dimension,
+    _edge,
+    _fields,
+    _RoundReference,
+    _secondary,
+)
+from aeroshell.geometry.sphere_cone import SphereCone, pathfinder_like
 
 #: Tension-cone defaults (aeroshell's; the paper does not tabulate its shells): shell
 #: half-angles at the attachment and the rim (deg), torus minor radius over the deployed
@@ -54,7 +60,7 @@ class TensionCone(_RoundReference):
     The shell leaves the rigid body at ``attach_radius`` with half-angle
     ``attach_angle_deg`` and reaches the compression-ring torus with half-angle
     ``rim_angle_deg``; in between its meridian has zero hoop stress under the Newtonian
-    pressure distribution (see :mod:`geometry.tension_cone`). The torus is tangent to the
+    pressure distribution (see :mod:`aeroshell.geometry.tension_cone`). The torus is tangent to the
     shell at the rim; ``diameter`` is the deployed (largest) diameter over the torus.
 
     Parameters
@@ -184,7 +190,7 @@ class TensionCone(_RoundReference):
         load parameter K (1/m²), meridional stress resultant per unit reference pressure
         N_s/p_ref at the attachment and the rim (m), and the compression-ring force per
         unit reference pressure (m², the shell's radial pull on the ring at the rim radius;
-        :func:`geometry.tension_cone.ring_compression_per_pressure`)."""
+        :func:`aeroshell.geometry.tension_cone.ring_compression_per_pressure`)."""
         m = self.meridian(400)
         ns = m.stress_per_pressure()
         rc, _ = self.torus_center()

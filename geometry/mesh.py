@@ -12,8 +12,9 @@ the origin, ``x`` aft along the axis, ``z`` up) with outward normals and three e
     ``{"area": m², "length": m, "moment_point": [x, y, z] m}``.
 
 Their properties (areas, volume, shadow area, convexity, validity, summary) are
-:mod:`geometry.properties`; reading and writing mesh files is :mod:`geometry.exchange`. Their
-public names are re-exported here, so ``geometry.mesh.X`` keeps working.
+:mod:`aeroshell.geometry.properties`; reading and writing mesh files is
+:mod:`aeroshell.geometry.exchange`. Their public names are re-exported here, so
+``aeroshell.geometry.mesh.X`` keeps working.
 """
 
 from __future__ import annotations
@@ -23,14 +24,20 @@ import os
 from collections.abc import Sequence
 
 import numpy as np
+from aeroshell.geometry import validate
+from aeroshell.geometry._lazy import trimesh
 
-from geometry import validate
-from geometry._lazy import trimesh
-
-# geometry.exchange and geometry.properties: re-exported, importable from here as before.
-from geometry.exchange import EXPORT_FORMATS, IMPORT_SIZE_RANGE, REFERENCE_TAG, export, load
-from geometry.profiles import Segment
-from geometry.properties import (  # noqa: F401 - the private helpers tests check directly
+# aeroshell.geometry.exchange and aeroshell.geometry.properties: re-exported, importable from here
+# as before.
+from aeroshell.geometry.exchange import (
+    EXPORT_FORMATS,
+    IMPORT_SIZE_RANGE,
+    REFERENCE_TAG,
+    export,
+    load,
+)
+from aeroshell.geometry.profiles import Segment
+from aeroshell.geometry.properties import (  # noqa: F401 - the private helpers tests check directly
     _convex_closed,
     _silhouette_area,
     _union_area,

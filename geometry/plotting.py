@@ -27,7 +27,7 @@ def subplots(nrows: int = 1, ncols: int = 1, *, figsize=None, dpi=None, **kwargs
 def save(fig, path, **kwargs) -> Path:
     """Write ``fig`` to ``path`` (atomically: a temporary file renamed; the format from the
     suffix); ``kwargs`` go to :meth:`~matplotlib.figure.Figure.savefig`. Returns the path."""
-    from geometry.files import atomic_path
+    from aeroshell.geometry.files import atomic_path
 
     p = Path(path)
     with atomic_path(p) as tmp:

@@ -2,8 +2,8 @@
 (projected) area, edge twins, convexity, whether it is a valid closed body, and its summary.
 
 The region tags and reference values these read are those of ``mesh.metadata``
-(:mod:`geometry.mesh`). Expensive results are cached on the mesh (``mesh._cache``), so they
-follow it and are dropped when it changes.
+(:mod:`aeroshell.geometry.mesh`). Expensive results are cached on the mesh (``mesh._cache``), so
+they follow it and are dropped when it changes.
 """
 
 from __future__ import annotations
@@ -12,8 +12,7 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-
-from geometry._lazy import trimesh
+from aeroshell.geometry._lazy import trimesh
 
 __all__ = [
     "check",

@@ -1,7 +1,7 @@
 """A small declarative schema for the project's input files (case TOML, study TOML).
 
-One implementation for every floor (it sits beside :mod:`geometry.validate`, at the bottom of
-the import graph): :class:`Setting` is one value's type and range, :class:`Table` a TOML table
+One implementation for every floor (it sits beside :mod:`aeroshell.geometry.validate`, at the bottom
+of the import graph): :class:`Setting` is one value's type and range, :class:`Table` a TOML table
 of settings and sub-tables, :class:`Tables` an array of tables. :func:`check_tree` walks a
 parsed file against a :class:`Table` and raises one :class:`ValueError` line naming the file,
 the key path and the valid range; an unknown key or table gets a "did you mean" suggestion

@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from geometry import validate
+from aeroshell.geometry import validate
 
 __all__ = ["MIN_RELATIVE_LENGTH", "SIZE_RANGE"]
 

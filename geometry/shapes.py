@@ -5,13 +5,13 @@ Every shape has ``reference_area`` (m²), ``reference_length`` (m), ``build(max_
 returning a tagged watertight ``trimesh.Trimesh`` in the body frame, ``scaled(factor)``
 (photographic scaling) and ``analytic()`` (closed-form areas and volume where they exist).
 
-The shapes live in one module each: :mod:`geometry.sphere_cone` (:class:`SphereCone`,
-:func:`pathfinder_like`), :mod:`geometry.ellipsled` (:class:`Ellipsled`), :mod:`geometry.iad`
-(:class:`TensionCone`, :class:`IADVehicle`), on what they share in :mod:`geometry.shape_base`
-(size ranges, edge length). This module holds what works on any of them: the registry by
-name (:data:`SHAPES`, :data:`SPEC_TYPES`, :func:`from_spec`), :func:`build` at a target face
-count and :func:`estimate_faces`; it re-exports the shapes, so ``geometry.shapes.X`` keeps
-working.
+The shapes live in one module each: :mod:`aeroshell.geometry.sphere_cone` (:class:`SphereCone`,
+:func:`pathfinder_like`), :mod:`aeroshell.geometry.ellipsled` (:class:`Ellipsled`),
+:mod:`aeroshell.geometry.iad` (:class:`TensionCone`, :class:`IADVehicle`), on what they share in
+:mod:`aeroshell.geometry.shape_base` (size ranges, edge length). This module holds what works on any
+of them: the registry by name (:data:`SHAPES`, :data:`SPEC_TYPES`, :func:`from_spec`), :func:`build`
+at a target face count and :func:`estimate_faces`; it re-exports the shapes, so
+``aeroshell.geometry.shapes.X`` keeps working.
 """
 
 from __future__ import annotations
@@ -19,14 +19,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from geometry import profiles, validate
-from geometry._lazy import trimesh
+from aeroshell.geometry import profiles, validate
+from aeroshell.geometry._lazy import trimesh
 
 # The shapes and their constants (ellipsled, iad, shape_base, sphere_cone): re-exported,
 # importable from here as before.
-from geometry.ellipsled import Ellipsled
-from geometry.iad import (
+from aeroshell.geometry.ellipsled import Ellipsled
+from aeroshell.geometry.iad import (
     IAD_ATTACH_ANGLE_DEG,
     IAD_RIM_ANGLE_DEG,
     IAD_SHELL_THICKNESS,
@@ -34,10 +33,10 @@ from geometry.iad import (
     IADVehicle,
     TensionCone,
 )
-from geometry.mesh import sections_for
-from geometry.profiles import Segment
-from geometry.shape_base import MIN_RELATIVE_LENGTH, SIZE_RANGE, _edge
-from geometry.sphere_cone import (
+from aeroshell.geometry.mesh import sections_for
+from aeroshell.geometry.profiles import Segment
+from aeroshell.geometry.shape_base import MIN_RELATIVE_LENGTH, SIZE_RANGE, _edge
+from aeroshell.geometry.sphere_cone import (
     PATHFINDER_BACKSHELL_HALF_ANGLE_DEG,
     PATHFINDER_BACKSHELL_TOP_RATIO,
     PATHFINDER_RN_OVER_D,

@@ -11,11 +11,18 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from geometry import profiles, validate
-from geometry._lazy import trimesh
-from geometry.mesh import from_profile, sections_for
-from geometry.profiles import Segment
-from geometry.shape_base import SIZE_RANGE, _dimension, _edge, _fields, _RoundReference, _secondary
+from aeroshell.geometry import profiles, validate
+from aeroshell.geometry._lazy import trimesh
+from aeroshell.geometry.mesh import from_profile, sections_for
+from aeroshell.geometry.profiles import Segment
+from aeroshell.geometry.shape_base import (
+    SIZE_RANGE,
+    _dimension,
+    _edge,
+    _fields,
+    _RoundReference,
+    _secondary,
+)
 
 __all__ = [
     "PATHFINDER_BACKSHELL_HALF_ANGLE_DEG",

@@ -1,10 +1,10 @@
 """The schema of a case file's ``[sizing]`` and ``[optimisation]`` tables (docs/sizing.md,
 "Case file"): every key, its type and physical range, checked before any work (:func:`check`).
 
-The ranges are those :class:`sizing.ledger.SizingConfig` and
-:class:`sizing.optimise.GAOptions` enforce; a design variable's bounds must lie in the range
-of the ``[flight]`` key they free (:mod:`trajectory.flight_schema`: an entry flight-path angle
-in (-90, 90) deg, a bank angle in [-180, 180] deg, a throttle in [0, 1]).
+The ranges are those :class:`aeroshell.sizing.ledger.SizingConfig` and
+:class:`aeroshell.sizing.optimise.GAOptions` enforce; a design variable's bounds must lie in the
+range of the ``[flight]`` key they free (:mod:`aeroshell.trajectory.flight_schema`: an entry
+flight-path angle in (-90, 90) deg, a bank angle in [-180, 180] deg, a throttle in [0, 1]).
 
 :func:`named_inputs` lists the files these tables name (``crew_limit_file``).
 
@@ -15,23 +15,24 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from geometry.schema import Setting, Table, Tables, check_tree, check_value, short
-from trajectory import flight_schema as fsch
+from aeroshell.geometry.schema import Setting, Table, Tables, check_tree, check_value, short
+from aeroshell.trajectory import flight_schema as fsch
 
-#: :data:`sizing.scale_factors.K_SOURCES` and :data:`sizing.mass_models.IAD_MASS_MODELS`
+#: :data:`aeroshell.sizing.scale_factors.K_SOURCES` and
+#: :data:`aeroshell.sizing.mass_models.IAD_MASS_MODELS`
 #: (copied without numpy; a unit test compares).
 K_SOURCES = ("vehicle", "paper", "blunt")
 IAD_MASS_MODELS = ("elements", "paper-implied")
 FRACTION = Setting("number", 0.0, 1.0)
 
-CONSTRAINT = Table({  # sizing.constraints.user_constraint
+CONSTRAINT = Table({  # aeroshell.sizing.constraints.user_constraint
     "name": Setting("string"), "column": Setting("string"),
     "statistic": Setting("choice", choices=("max", "min", "final")),
     "kind": Setting("choice", choices=("upper", "lower")),
     "limit": Setting("number"), "unit": Setting("string"),
 }, required=("column", "limit"))
 
-SIZING = Table({  # sizing.ledger.SizingConfig
+SIZING = Table({  # aeroshell.sizing.ledger.SizingConfig
     # 1e4 t: the [flight] mass bound (an arrival mass is at least the entry mass)
     "arrival_mass": Setting("number", 0.0, 1.0e7, low_open=True, unit="kg"),
     "n_engines": Setting("integer", 1, 1000),
@@ -58,7 +59,7 @@ SIZING = Table({  # sizing.ledger.SizingConfig
 #: Bounds of a design variable whose path the flight schema does not know: finite numbers.
 ANY_BOUNDS = Setting("numbers", -1.0e9, 1.0e9, length=(2, 2))
 
-OPTIMISATION = Table({  # sizing.optimise.GAOptions
+OPTIMISATION = Table({  # aeroshell.sizing.optimise.GAOptions
     "population": Setting("integer", 4, 100_000),
     "generations": Setting("integer", 1, 100_000),
     "seed": Setting("integer", 0, 2**32 - 1),
@@ -109,7 +110,7 @@ def check(where: str, data: dict) -> None:
 
 
 def named_inputs(data: dict) -> list[tuple[Path, str]]:
-    """The files a (checked) case's ``[sizing]`` names, as :mod:`sizing.constraints` reads
+    """The files a (checked) case's ``[sizing]`` names, as :mod:`aeroshell.sizing.constraints` reads
     them (``crew_limit_file``: relative to the working folder), each with its key."""
     s = data.get("sizing", {})
     f = s.get("crew_limit_file")

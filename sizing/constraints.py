@@ -24,8 +24,7 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-
-from geometry import validate
+from aeroshell.geometry import validate
 
 #: The built-in crew limit curve (see the file's header for its provenance).
 CREW_LIMIT_FILE = "crew_gx_limit.csv"
@@ -103,7 +102,7 @@ def load_limit_curve(path: str | Path | None = None) -> tuple[np.ndarray, np.nda
     must not increase with duration.
     """
     if path is None:
-        text = (resources.files("sizing") / "data" / CREW_LIMIT_FILE).read_text()
+        text = (resources.files("aeroshell.sizing") / "data" / CREW_LIMIT_FILE).read_text()
         where = CREW_LIMIT_FILE
     else:
         p = Path(path)

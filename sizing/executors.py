@@ -25,7 +25,7 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from geometry import validate
+from aeroshell.geometry import validate
 
 
 @dataclass(frozen=True)

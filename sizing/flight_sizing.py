@@ -1,7 +1,7 @@
 """Fly, size as you fly, constrain and optimise one case (the paper's III.D loop).
 
-A case file holds one ``[flight]`` table (read by :func:`trajectory.flight_case.load`) and, for
-sizing, two more tables (documented in docs/sizing.md):
+A case file holds one ``[flight]`` table (read by :func:`aeroshell.trajectory.flight_case.load`)
+and, for sizing, two more tables (documented in docs/sizing.md):
 
 ``[sizing]``
     ``arrival_mass`` (kg), ``n_engines`` (default 1), ``k_source`` (``blunt`` | ``paper`` |
@@ -12,17 +12,17 @@ sizing, two more tables (documented in docs/sizing.md):
     (the paper-implied reading's m_IAD/m0, default 0.0357), ``backshell_jettison_at_ignition``,
     ``heatshield_jettison_at_ignition``, ``fly_jettisons``, ``crew`` (apply the crew
     g limit), ``crew_limit_file``, ``dry_margin``, ``propellant_margin``,
-    ``[[sizing.constraints]]`` (user constraints, see :mod:`sizing.constraints`).
+    ``[[sizing.constraints]]`` (user constraints, see :mod:`aeroshell.sizing.constraints`).
 ``[optimisation]``
     ``population``, ``generations``, ``seed``, ``descent_dt`` (the gravity turn's time step
     while optimising, s; RK4 at 0.2 s gives the 0.05 s propellant to 1e-8) and
     ``[optimisation.variables]``: each key a
-    dotted path into the :class:`trajectory.fly.FlightConfig` (``"entry.fpa_deg"``,
+    dotted path into the :class:`aeroshell.trajectory.fly.FlightConfig` (``"entry.fpa_deg"``,
     ``"bank.bank_deg"``, ``"decelerator.throttle"``), each value ``[lower, upper]`` (the same
     bounds for every element of a vector field).
 
 The objective flies the case with the design variables, sizes it as it flew
-(:func:`sizing.ledger.size_flight`), evaluates the constraints and returns the payload.
+(:func:`aeroshell.sizing.ledger.size_flight`), evaluates the constraints and returns the payload.
 """
 
 from __future__ import annotations
@@ -35,14 +35,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-
-from geometry import schema, validate
-from sizing import case_schema
-from sizing import constraints as cs
-from sizing import ledger as lg
-from sizing import mass_models as mm
-from sizing import optimise as op
-from sizing import scale_factors as sf
+from aeroshell.geometry import schema, validate
+from aeroshell.sizing import case_schema
+from aeroshell.sizing import constraints as cs
+from aeroshell.sizing import ledger as lg
+from aeroshell.sizing import mass_models as mm
+from aeroshell.sizing import optimise as op
+from aeroshell.sizing import scale_factors as sf
 
 _SIZING_KEYS = {"arrival_mass", "n_engines", "k_source", "k_structure", "k_backshell",
                 "heatshield_row", "engine_sizing", "backshell_jettison_at_ignition",
@@ -93,7 +92,7 @@ class SizingProblem:
 
 
 def _read(name_or_path) -> tuple[dict, str]:
-    from trajectory import flight_case
+    from aeroshell.trajectory import flight_case
 
     p = Path(str(name_or_path))
     where = f"case {str(name_or_path)!r}:"
@@ -114,10 +113,11 @@ def _read(name_or_path) -> tuple[dict, str]:
 
 
 def sized_flight(name_or_path):
-    """The case's flight with the size-as-you-fly jettison hook (:class:`sizing.ledger.Jettison`)
-    when the case has a ``[sizing]`` table that flies its jettisons; ``None`` otherwise (a
-    plain flight case, or one :func:`trajectory.flight_case.load` will refuse with its reason)."""
-    from trajectory import flight_case
+    """The case's flight with the size-as-you-fly jettison hook
+    (:class:`aeroshell.sizing.ledger.Jettison`) when the case has a ``[sizing]`` table that flies
+    its jettisons; ``None`` otherwise (a plain flight case, or one
+    :func:`aeroshell.trajectory.flight_case.load` will refuse with its reason)."""
+    from aeroshell.trajectory import flight_case
 
     p = Path(str(name_or_path))
     if (p.suffix == ".toml" and not p.is_file()) or (
@@ -194,7 +194,7 @@ def load(name_or_path, k_areas: sf.ScaleFactors | None = None) -> SizingProblem:
 
 
 def _load(name_or_path, k_areas: sf.ScaleFactors | None = None) -> SizingProblem:
-    from trajectory import decelerators, flight_case
+    from aeroshell.trajectory import decelerators, flight_case
 
     data, name = _read(name_or_path)
     flight = flight_case.load(name_or_path)
@@ -260,8 +260,8 @@ BLUNT_REFERENCE_ALPHA_DEG = -19.3
 def vehicle_areas(flight, max_edge: float | None = None) -> sf.ScaleFactors:
     """The k-factor areas of the flight's own vehicle (``[flight.aero] shape`` at its
     ``alpha_deg``) against the paper's blunt reference (``pathfinder_like(10)`` at -19.3 deg),
-    with the definitions of :mod:`aero.areas`."""
-    from geometry import shapes
+    with the definitions of :mod:`aeroshell.aero.areas`."""
+    from aeroshell.geometry import shapes
 
     if flight.shape is None:
         raise ValueError("[sizing] k_source = 'vehicle' needs the vehicle's shape "
@@ -273,7 +273,7 @@ def vehicle_areas(flight, max_edge: float | None = None) -> sf.ScaleFactors:
 
 
 def _iad_properties(shape, diameter: float) -> dict:
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     body = shape if shape is not None else shapes.pathfinder_like(10.0)
     return shapes.IADVehicle(body=body, iad_diameter=diameter).properties()
@@ -281,7 +281,7 @@ def _iad_properties(shape, diameter: float) -> dict:
 
 def evaluate_design(x, problem: SizingProblem, keep: bool = False) -> op.Evaluation:
     """Fly ``problem`` with design ``x``, size it, constrain it: the payload (kg)."""
-    from trajectory import fly as tfly
+    from aeroshell.trajectory import fly as tfly
 
     t0 = time.perf_counter()
     flight = apply(problem.flight, problem.variables, x)

@@ -40,9 +40,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from geometry import validate
-from sizing import mass_models as mm
+from aeroshell.geometry import validate
+from aeroshell.sizing import mass_models as mm
 
 #: Table rows in the paper's order (Table 6; Table 4 folds propulsion into other systems).
 ROWS = ("heatshield", "backshell", "propulsion", "descent_propellant", "payload", "other")
@@ -112,10 +111,11 @@ class SizingConfig:
         weight"; the reading that reproduces Tables 4 and 6, docs/sizing.md).
     iad_mass_model
         ``"elements"``: Eq. 6 from aeroshell's element models (tension shell, compression
-        ring, gas, inflation system) at the deployment q (:func:`sizing.mass_models.iad_eq6`);
-        ``"paper-implied"``: ``iad_mass_fraction x m0``, calibrated to the paper's text (IV.B:
-        the retropropulsion penalty ~0.25 m0, its propellant ~8 times the IAD;
-        :func:`sizing.mass_models.paper_implied_iad_fraction`).
+        ring, gas, inflation system) at the deployment q
+        (:func:`aeroshell.sizing.mass_models.iad_eq6`); ``"paper-implied"``: ``iad_mass_fraction x
+        m0``, calibrated to the paper's text (IV.B: the retropropulsion penalty ~0.25 m0, its
+        propellant ~8 times the IAD;
+        :func:`aeroshell.sizing.mass_models.paper_implied_iad_fraction`).
     iad_mass_fraction
         The paper-implied IAD mass per entry mass (default 0.25/7 = 0.0357).
     fly_jettisons
@@ -331,8 +331,8 @@ IAD_PARTS = ("tension_shell", "compression_ring", "inflation_gas", "inflation_sy
 
 def iad_masses(config: SizingConfig, q_deploy: float) -> tuple[dict, dict]:
     """The IAD's ledger parts ``{part: kg}`` (before the multipliers) under the case's
-    ``iad_mass_model``, and the model's full answer (:func:`sizing.mass_models.iad_eq6` or
-    :func:`sizing.mass_models.iad_paper_implied`)."""
+    ``iad_mass_model``, and the model's full answer (:func:`aeroshell.sizing.mass_models.iad_eq6` or
+    :func:`aeroshell.sizing.mass_models.iad_paper_implied`)."""
     if config.iad_mass_model == "paper-implied":
         out = mm.iad_paper_implied(config.entry_mass, config.iad_mass_fraction)
         return {"paper_implied": out["paper_implied"]}, out

@@ -4,8 +4,8 @@
 constraints, with pymoo's ``GA`` (simulated-binary crossover, polynomial mutation, tournament
 selection that prefers feasible designs and, among infeasible ones, the smaller constraint
 violation: Deb's rules). Each generation's population is evaluated through one executor
-(:mod:`sizing.executors`: serial, joblib processes, or what the studies layer registers), a
-tqdm bar counts generations, and a convergence history (table and plot) is kept. One seed
+(:mod:`aeroshell.sizing.executors`: serial, joblib processes, or what the studies layer registers),
+a tqdm bar counts generations, and a convergence history (table and plot) is kept. One seed
 gives one answer: pymoo's random state is seeded, and results come back in item order
 whatever the executor's finishing order.
 
@@ -22,9 +22,8 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from geometry import validate
-from sizing import executors as ex
+from aeroshell.geometry import validate
+from aeroshell.sizing import executors as ex
 
 #: The objective given to pymoo for a failed or non-finite evaluation (minimised: large).
 _FAILED_F = 1.0e12
@@ -35,7 +34,7 @@ _FAILED_G = 1.0e6
 class Evaluation:
     """One design's objective (to maximise), its constraints and anything else to keep.
 
-    ``constraints``: :class:`sizing.constraints.Constraint` objects (or anything with
+    ``constraints``: :class:`aeroshell.sizing.constraints.Constraint` objects (or anything with
     ``name``, ``violation`` and ``as_dict()``); ``info``: plain data (timings, masses, ...).
     """
 
@@ -123,7 +122,7 @@ class OptimisationResult:
         """The convergence plot (best and mean feasible objective per generation) as a
         matplotlib Figure (made without pyplot); ``ylabel`` names the objective and its unit
         (``aeroshell size``: "payload (kg)")."""
-        from geometry.plotting import subplots
+        from aeroshell.geometry.plotting import subplots
 
         h = self.history
         fig, ax = subplots(figsize=(6, 4))
@@ -139,7 +138,7 @@ class OptimisationResult:
     def plot(self, path, ylabel: str = "objective"):
         """Write :meth:`figure` to ``path`` (atomically; the format from the suffix) and
         return the Figure."""
-        from geometry.plotting import save
+        from aeroshell.geometry.plotting import save
 
         fig = self.figure(ylabel)
         save(fig, path)

@@ -21,8 +21,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-from geometry import validate
+from aeroshell.geometry import validate
 
 #: Paper Table 2: entry mass (t) -> packaging density (kg/m³) of (sphere-cone, ellipsled).
 PAPER_TABLE2 = {
@@ -77,14 +76,14 @@ def ballistic_coefficient_at(mesh, mass: float, alpha: float, beta: float = 0.0,
 
     The default pressure model is plain Newtonian (``Cp_max = 2``), the paper's ("a
     Newtonian impact model"); ``CD`` and hence the ballistic coefficient scale with
-    ``Cp_max`` (the modified-Newtonian default of :mod:`aero.panel` gives 6 % less drag).
+    ``Cp_max`` (the modified-Newtonian default of :mod:`aeroshell.aero.panel` gives 6 % less drag).
 
     Returns
     -------
     dict
         ``ballistic_coefficient`` (kg/m²), ``CD``, ``reference_area`` (m²), ``LD``.
     """
-    from aero import panel
+    from aeroshell.aero import panel
 
     ref = panel.reference_of(mesh)
     c = panel.coefficients(mesh, alpha, beta, mach, model=model, reference=ref, **aero)

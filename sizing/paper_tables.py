@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from sizing import mass_models as mm
+from aeroshell.sizing import mass_models as mm
 
 #: Table 4, MSL class, "This Investigation" (kg); entry mass 2616 kg.
 TABLE4 = {"heatshield": 476.0, "backshell": 366.0, "descent_propellant": 165.0,

@@ -8,8 +8,8 @@ paper's (that of the Euler buckling load of a pinned-pinned column).
 The paper's inputs are :data:`PAPER` (m²): 349.1 and 83.5 (wetted areas at trim), 593.4
 (the ellipsled's non-wetted area) and 105.8 (the sphere-cone's backshell), giving
 ``k_structure = 2.045`` and ``k_backshell = 2.368``. :func:`scale_factors` computes them
-from meshes with the definitions of :mod:`aero.areas` (wetted = windward, unscreened area at
-trim; non-wetted = total - wetted).
+from meshes with the definitions of :mod:`aeroshell.aero.areas` (wetted = windward, unscreened area
+at trim; non-wetted = total - wetted).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from geometry import validate
+from aeroshell.geometry import validate
 
 #: The paper's areas (m², section III.C.2).
 PAPER = {
@@ -98,7 +98,7 @@ def paper_scale_factors() -> ScaleFactors:
 
 
 def from_areas(slender, blunt, *, blunt_backshell: str = "geometric") -> ScaleFactors:
-    """Scale factors from two :class:`aero.areas.Areas` (each at its trim angle).
+    """Scale factors from two :class:`aeroshell.aero.areas.Areas` (each at its trim angle).
 
     ``blunt_backshell``: ``"geometric"`` uses the blunt body's ``backshell*`` regions (the
     paper's "backshell area of the sphere-cone"; falls back to total - wetted when the mesh
@@ -115,8 +115,8 @@ def from_areas(slender, blunt, *, blunt_backshell: str = "geometric") -> ScaleFa
 def scale_factors(slender_mesh, alpha_slender: float, blunt_mesh, alpha_blunt: float,
                   **kwargs) -> ScaleFactors:
     """Scale factors of a slender mesh at ``alpha_slender`` against a blunt mesh at
-    ``alpha_blunt`` (rad). ``kwargs`` go to :func:`aero.areas.areas_at`."""
-    from aero.areas import areas_at
+    ``alpha_blunt`` (rad). ``kwargs`` go to :func:`aeroshell.aero.areas.areas_at`."""
+    from aeroshell.aero.areas import areas_at
 
     return from_areas(areas_at(slender_mesh, alpha_slender, **kwargs),
                       areas_at(blunt_mesh, alpha_blunt, **kwargs))

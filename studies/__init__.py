@@ -12,8 +12,8 @@ study
 store
     The append-only SQLite result store (resume, failed cases kept with their error).
 executors
-    The dask.distributed executor, registered into :mod:`sizing.executors` (the one executor
-    interface: serial, joblib, dask; ``map(fn, items, catch) -> (index, result)``).
+    The dask.distributed executor, registered into :mod:`aeroshell.sizing.executors` (the one
+    executor interface: serial, joblib, dask; ``map(fn, items, catch) -> (index, result)``).
 run
     Runs the pending cases of a study into its store, with a progress bar.
 evaluators
@@ -26,3 +26,7 @@ dispersions
 report, figures, headlines
     CSV, paper-style PNG figures and the HTML page with the paper's headline numbers.
 """
+
+# one import root (issue 19): refuse the bare top-level name
+if not __name__.startswith("aeroshell."):
+    raise ImportError(f"{__name__!r} is part of aeroshell: import aeroshell.{__name__}")

@@ -32,8 +32,7 @@ import json
 import math
 
 import numpy as np
-
-from geometry import validate
+from aeroshell.geometry import validate
 
 #: Dispersion settings and their defaults (1-sigma; relative unless the name has a unit).
 SIGMAS = {"fpa_sigma_deg": 0.14 / 3.0, "speed_sigma": 0.001, "atmosphere_sigma": 1.0,
@@ -56,7 +55,7 @@ def draw(rng: np.random.Generator, sigmas: dict) -> dict:
 
 @functools.lru_cache(maxsize=4)
 def _dispersed_atmosphere(k: float):
-    from trajectory import atmosphere as am
+    from aeroshell.trajectory import atmosphere as am
 
     d = am.pathfinder_data()
     rho, plus, minus = d[:, 5], d[:, 6], d[:, 7]
@@ -72,8 +71,8 @@ def atmosphere(k: float):
 
 @functools.lru_cache(maxsize=4)
 def _nominal_design(settings_json: str, seed: int) -> tuple:
-    from sizing import flight_sizing as fs
-    from studies import sizing_cases
+    from aeroshell.sizing import flight_sizing as fs
+    from aeroshell.studies import sizing_cases
 
     problem = sizing_cases.problem(json.loads(settings_json))
     res = fs.size_case(problem, sizing_cases.ga_options(problem, seed))
@@ -82,8 +81,8 @@ def _nominal_design(settings_json: str, seed: int) -> tuple:
 
 def perturbed(problem, x, d: dict):
     """The problem's flight with design ``x`` and the perturbations ``d`` (no variables)."""
-    from sizing import flight_sizing as fs
-    from trajectory import decelerators as dc
+    from aeroshell.sizing import flight_sizing as fs
+    from aeroshell.trajectory import decelerators as dc
 
     fl = fs.apply(problem.flight, problem.variables, x)
     e = fl.entry
@@ -107,8 +106,8 @@ def perturbed(problem, x, d: dict):
 
 def evaluate(case) -> dict:
     """One Monte Carlo sample of a fixed design (the ``dispersion`` evaluator)."""
-    from sizing import flight_sizing as fs
-    from studies import sizing_cases
+    from aeroshell.sizing import flight_sizing as fs
+    from aeroshell.studies import sizing_cases
 
     s = dict(case.settings)
     sigmas = {k: validate.non_negative(k, s.get(k, v)) for k, v in SIGMAS.items()}
@@ -165,7 +164,7 @@ def plot(frame, path) -> None:
     """Write :func:`png` to ``path`` (atomically)."""
     from pathlib import Path
 
-    from geometry.files import atomic_path
+    from aeroshell.geometry.files import atomic_path
 
     data = png(frame)
     with atomic_path(path) as tmp:
@@ -175,7 +174,7 @@ def plot(frame, path) -> None:
 def figure(frame):
     """Payload histogram and the probability of violating each constraint, as a matplotlib
     Figure (made without pyplot)."""
-    from geometry.plotting import subplots
+    from aeroshell.geometry.plotting import subplots
 
     s = summary(frame)
     ok = frame[frame["status"] == "ok"] if "status" in frame else frame
@@ -199,6 +198,6 @@ def figure(frame):
 
 def png(frame) -> bytes:
     """:func:`figure` as PNG bytes."""
-    from geometry.plotting import png_bytes
+    from aeroshell.geometry.plotting import png_bytes
 
     return png_bytes(figure(frame))

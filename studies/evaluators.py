@@ -2,8 +2,8 @@
 
 A study names its evaluator with ``evaluate = "NAME"`` (one of :data:`EVALUATORS`) or
 ``evaluate = "package.module:function"`` for one of your own (importable in every worker).
-An evaluator may raise: :func:`studies.run.evaluate_case` records the error in the store and
-the study goes on.
+An evaluator may raise: :func:`aeroshell.studies.run.evaluate_case` records the error in the store
+and the study goes on.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import json
 import math
 from collections.abc import Callable
 
-from studies import sizing_cases
+from aeroshell.studies import sizing_cases
 
 #: Settings the packaging evaluator reads from a case's ``vehicle`` table (not shape params).
 _VEHICLE_KEYS = ("label", "alpha_trim_deg", "max_edge")
@@ -29,9 +29,9 @@ def _number(summary: dict, key: str) -> float:
 @functools.lru_cache(maxsize=8)
 def _vehicle_properties(spec_items: tuple, scale: float, max_edge: float | None,
                         model: str) -> dict:
-    from aero import panel
-    from geometry import shapes
-    from sizing import packaging
+    from aeroshell.aero import panel
+    from aeroshell.geometry import shapes
+    from aeroshell.sizing import packaging
 
     spec = dict(spec_items)
     shape = shapes.from_spec(spec, ignore=_VEHICLE_KEYS)
@@ -51,7 +51,7 @@ def packaging(case) -> dict:
     Settings
     --------
     vehicle
-        Table: ``type`` and shape parameters (as in :func:`geometry.shapes.from_spec`),
+        Table: ``type`` and shape parameters (as in :func:`aeroshell.geometry.shapes.from_spec`),
         ``alpha_trim_deg`` (deg), optional ``max_edge`` (m, at scale 1).
     entry_mass_t
         Entry mass (t, > 0).
@@ -66,8 +66,8 @@ def packaging(case) -> dict:
         ``packaging_density`` (kg/m³), ``volume`` (m³), ``ballistic_coefficient`` (kg/m²),
         ``CD``, ``LD`` and ``reference_area`` (m²) at the trim angle.
     """
-    from geometry import validate
-    from sizing import packaging as pk
+    from aeroshell.geometry import validate
+    from aeroshell.sizing import packaging as pk
 
     s = case.settings
     vehicle = s.get("vehicle")
@@ -89,7 +89,7 @@ def _constraint_key(name: str) -> str:
 
 
 def summarise(res) -> dict:
-    """A :class:`sizing.flight_sizing.SizeResult` as flat, JSON-ready numbers.
+    """A :class:`aeroshell.sizing.flight_sizing.SizeResult` as flat, JSON-ready numbers.
 
     Keys: ``payload`` (kg), ``payload_t``, ``payload_fraction`` (of the entry mass),
     ``feasible``, ``binding`` (the most violated constraint, or the one with the least margin),
@@ -138,7 +138,7 @@ def summarise(res) -> dict:
 def size(case) -> dict:
     """Optimise a sizing case for payload (the paper's III.D loop) with the study's overrides.
 
-    The case is a sizing case file changed by the settings (:mod:`studies.sizing_cases`:
+    The case is a sizing case file changed by the settings (:mod:`aeroshell.studies.sizing_cases`:
     vehicle, scale, entry mass and speed, decelerator, fixed FPA, k factors, model
     multipliers, GA size). The GA runs single-threaded in this worker (the executor's
     processes are the parallelism), seeded from ``case.seed``.
@@ -163,7 +163,7 @@ def size(case) -> dict:
 
     Returns :func:`summarise` of the optimum.
     """
-    from sizing import flight_sizing as fs
+    from aeroshell.sizing import flight_sizing as fs
 
     s = dict(case.settings)
     offset = s.pop("fpa_offset_deg", None)
@@ -173,7 +173,7 @@ def size(case) -> dict:
     problem = sizing_cases.problem(s)
     if offset is None:
         return _best_of_restarts(problem, case.seed, restarts)
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     offset = validate.in_range("fpa_offset_deg", offset, -5.0, 5.0, "deg")
     nominal = _nominal_optimum(json.dumps(s, sort_keys=True, default=str))  # once per worker
@@ -210,8 +210,7 @@ def evaluate_stored_design(settings: dict, design: dict) -> dict:
         ``peak_heat_rate`` (W/cm²): the same keys and definitions as :func:`summarise`.
     """
     import numpy as np
-
-    from sizing import flight_sizing as fs
+    from aeroshell.sizing import flight_sizing as fs
 
     s = dict(settings)
     if s.get("fpa_offset_deg") is not None or s.get("from_nominal"):
@@ -242,9 +241,8 @@ def _violation(res) -> float:
 def _best_of_restarts(problem, seed: int, restarts) -> dict:
     """:func:`summarise` of the best of ``restarts`` GA runs (seeds: ``seed``, then spawned)."""
     import numpy as np
-
-    from geometry import validate
-    from sizing import flight_sizing as fs
+    from aeroshell.geometry import validate
+    from aeroshell.sizing import flight_sizing as fs
 
     n = validate.integer("restarts", restarts, 1, 20)
     seeds = [seed] + [int(c.generate_state(1)[0])
@@ -268,7 +266,7 @@ _PERTURBATIONS = ("perturb", "perturb_factor", "multipliers", "k_structure", "k_
 
 
 def _from_nominal(s: dict) -> dict:
-    from sizing import flight_sizing as fs
+    from aeroshell.sizing import flight_sizing as fs
 
     seed = int(s.get("nominal_seed", 1))
     base = {k: v for k, v in s.items() if k not in _PERTURBATIONS}
@@ -289,7 +287,7 @@ def _from_nominal(s: dict) -> dict:
 @functools.lru_cache(maxsize=8)
 def _nominal_optimum(key: str):
     """The unperturbed case's optimum, once per process (``key``: its settings as JSON)."""
-    from sizing import flight_sizing as fs
+    from aeroshell.sizing import flight_sizing as fs
 
     s = json.loads(key)
     problem = sizing_cases.problem(s)
@@ -297,8 +295,9 @@ def _nominal_optimum(key: str):
 
 
 def dispersion(case) -> dict:
-    """One Monte Carlo sample of an optimised design: :func:`studies.dispersions.evaluate`."""
-    from studies import dispersions
+    """One Monte Carlo sample of an optimised design:
+    :func:`aeroshell.studies.dispersions.evaluate`."""
+    from aeroshell.studies import dispersions
 
     return dispersions.evaluate(case)
 

@@ -1,7 +1,8 @@
-"""The dask.distributed executor, registered into :mod:`sizing.executors` under ``"dask"``.
+"""The dask.distributed executor, registered into :mod:`aeroshell.sizing.executors` under
+``"dask"``.
 
-:mod:`sizing.executors` is the one executor interface of the project (serial, joblib, and the
-registry): every executor has ``map(fn, items, catch=False)`` yielding ``(index, result)`` as
+:mod:`aeroshell.sizing.executors` is the one executor interface of the project (serial, joblib, and
+the registry): every executor has ``map(fn, items, catch=False)`` yielding ``(index, result)`` as
 the items *finish*, a ``workers`` count and ``close()``. This module adds only what the floor
 below may not import: a dask.distributed cluster, either
 
@@ -13,11 +14,11 @@ below may not import: a dask.distributed cluster, either
 Dask does not limit numba's threads, so a LocalCluster starts its workers with
 ``distributed.nanny.pre-spawn-environ.NUMBA_NUM_THREADS = 1``; on a cluster of your own set
 that option (or ``NUMBA_NUM_THREADS=1``) in the workers' configuration. Each item also runs
-through :func:`sizing.executors._single_threaded`, which pins numba to one thread in the
+through :func:`aeroshell.sizing.executors._single_threaded`, which pins numba to one thread in the
 worker. Importing this module starts nothing and does not import dask.
 
-Use: ``sizing.executors.get("dask", workers=2)`` or ``get("dask", scheduler="tcp://...")``
-once ``studies.executors`` is imported (``studies.run`` imports it).
+Use: ``aeroshell.sizing.executors.get("dask", workers=2)`` or ``get("dask", scheduler="tcp://...")``
+once ``aeroshell.studies.executors`` is imported (``aeroshell.studies.run`` imports it).
 """
 
 from __future__ import annotations
@@ -26,15 +27,15 @@ import os
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
-from geometry import validate
-from sizing import executors as _sx
+from aeroshell.geometry import validate
+from aeroshell.sizing import executors as _sx
 
 #: The Dask configuration every LocalCluster is started with.
 LOCAL_CONFIG = {"distributed.nanny.pre-spawn-environ.NUMBA_NUM_THREADS": 1}
 
 
 class DaskExecutor:
-    """A dask.distributed cluster behind the :mod:`sizing.executors` interface.
+    """A dask.distributed cluster behind the :mod:`aeroshell.sizing.executors` interface.
 
     Parameters
     ----------
@@ -95,7 +96,7 @@ class DaskExecutor:
 
     def map(self, fn: Callable, items: Iterable, catch: bool = False) -> Iterator[tuple[int, Any]]:
         """``(index, result)`` as each item finishes; with ``catch`` a raising item (or a
-        lost worker) yields :class:`sizing.executors.Failed`."""
+        lost worker) yields :class:`aeroshell.sizing.executors.Failed`."""
         from distributed import as_completed
 
         items = list(items)

@@ -14,7 +14,7 @@ Each returns ``[(name, png bytes)]`` (empty when the frame lacks the columns it 
 
 from __future__ import annotations
 
-from studies import headlines as hl
+from aeroshell.studies import headlines as hl
 
 _STYLE = {(hl.BLUNT, 4.0): ("tab:blue", "-", "sphere-cone, orbit (4 km/s)"),
           (hl.BLUNT, 6.75): ("tab:blue", "--", "sphere-cone, direct (6.75 km/s)"),
@@ -26,7 +26,7 @@ _ROWS = ("heatshield", "backshell", "propulsion", "descent_propellant", "other",
 
 
 def _png(fig) -> bytes:
-    from geometry.plotting import png_bytes
+    from aeroshell.geometry.plotting import png_bytes
 
     return png_bytes(fig)
 
@@ -34,7 +34,7 @@ def _png(fig) -> bytes:
 def fig8(frame):
     if hl._trades(frame) is None:
         return []
-    from geometry.plotting import subplots
+    from aeroshell.geometry.plotting import subplots
 
     fig, (a, b) = subplots(1, 2, figsize=(10, 4), dpi=110)
     any_line = False
@@ -70,7 +70,7 @@ def fig10_13(frame):
 def fig10_13_figure(f):
     """Figures 10-13 as one matplotlib Figure of four panels (a panel whose shape and entry
     speed the study lacks says so)."""
-    from geometry.plotting import subplots
+    from aeroshell.geometry.plotting import subplots
 
     fig, axes = subplots(2, 2, figsize=(10, 7), dpi=110, sharex=True)
     panels = [((hl.BLUNT, 4.0), "Fig. 10"), ((hl.BLUNT, 6.75), "Fig. 11"),
@@ -118,8 +118,7 @@ def bars_figure(labels, fractions, keys, title):
     """Stacked horizontal bars of mass fractions, one per label, as a matplotlib Figure; the
     legend sits above the axes (it covers no bar)."""
     import numpy as np
-
-    from geometry.plotting import subplots
+    from aeroshell.geometry.plotting import subplots
 
     fig, ax = subplots(figsize=(8, 0.35 * len(labels) + 1.5), dpi=110)
     left = np.zeros(len(labels))
@@ -160,7 +159,7 @@ def scaling(frame):
 def sensitivity(frame):
     if "perturb" not in frame or "payload_t" not in frame:
         return []
-    from geometry.plotting import subplots
+    from aeroshell.geometry.plotting import subplots
 
     f = frame[(frame["status"] == "ok") & frame["perturb"].notna()]
     if "case_label" in f:
@@ -198,7 +197,7 @@ def sensitivity(frame):
 def fpa(frame):
     if "delta_payload" not in frame or "fpa_offset_deg" not in frame:
         return []  # delta_payload alone: a sensitivity study's (from_nominal)
-    from geometry.plotting import subplots
+    from aeroshell.geometry.plotting import subplots
 
     f = frame[frame["status"] == "ok"].sort_values("fpa_offset_deg")
     fig, ax = subplots(figsize=(5, 3.5), dpi=110)

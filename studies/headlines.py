@@ -230,8 +230,8 @@ def _case_text(row) -> str:
 
 
 def run_summary(frame, limit: int = 4) -> list[str]:
-    """The headline results of a study's store frame (:meth:`studies.store.Store.frame`), as a
-    few lines for the end of ``aeroshell study``: cases ok and failed; the best feasible
+    """The headline results of a study's store frame (:meth:`aeroshell.studies.store.Store.frame`),
+    as a few lines for the end of ``aeroshell study``: cases ok and failed; the best feasible
     positive payload and its case (a ``size`` study); the paper's headlines the study holds
     (at most ``limit``, aeroshell's value beside the paper's); otherwise the range of each
     numeric result (at most ``limit`` of them)."""

@@ -5,7 +5,7 @@ A statement is the paper's claim (its section, its words shortened, its value), 
 results hold the cases it needs, a measure (a function of that study's results frame returning
 ``(value, detail)`` or ``None`` when the frame does not hold the cases) and an agreement test
 on the value (the tolerance is part of the statement and printed beside it). The frames are
-those of the ``size`` evaluator (``studies.evaluators.summarise``: ``payload_t``,
+those of the ``size`` evaluator (``aeroshell.studies.evaluators.summarise``: ``payload_t``,
 ``payload_fraction``, ``feasible``, ``heat_load`` J/cm², ``peak_dynamic_pressure`` Pa,
 ``q_deploy`` Pa, the ledger's ``component_*`` kg ...) and of the ``packaging`` evaluator.
 
@@ -20,9 +20,9 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 
-from studies import headlines as hl
-from studies import statement_measures as sm
-from studies.statement_measures import BLUNT, DIRECT, MASSES, ORBIT, SLENDER
+from aeroshell.studies import headlines as hl
+from aeroshell.studies import statement_measures as sm
+from aeroshell.studies.statement_measures import BLUNT, DIRECT, MASSES, ORBIT, SLENDER
 
 __all__ = ["BLUNT", "DIRECT", "MASSES", "ORBIT", "SLENDER", "STATEMENTS", "Statement",
            "evaluate", "markdown", "side_by_side", "tally"]

@@ -1,10 +1,10 @@
 """A study's report: its results as CSV, PNG plots and a self-contained HTML page with the
 paper's numbers beside aeroshell's.
 
-- ``size`` studies: the paper-style figures of :mod:`studies.figures` (Figures 8-13, 15, 16,
-  the FPA dispersion) and the headline table of :mod:`studies.headlines`.
+- ``size`` studies: the paper-style figures of :mod:`aeroshell.studies.figures` (Figures 8-13, 15,
+  16, the FPA dispersion) and the headline table of :mod:`aeroshell.studies.headlines`.
 - ``dispersion`` studies: the payload histogram, the probability of violating each constraint
-  and the percentile table (:mod:`studies.dispersions`).
+  and the percentile table (:mod:`aeroshell.studies.dispersions`).
 - other evaluators: one PNG per numeric result against the first numeric factor (one line per
   level of the other factors), the paper's values as black crosses where it has them.
 """
@@ -16,7 +16,7 @@ import html
 from dataclasses import dataclass
 from pathlib import Path
 
-from studies.store import FILENAME, Store
+from aeroshell.studies.store import FILENAME, Store
 
 #: Paper values for the packaging evaluator: (vehicle label, entry mass t) -> kg/m³ (Table 2),
 #: and ballistic coefficients (kg/m², section IV.C) by (label, scale).
@@ -89,7 +89,7 @@ def _flat(frame):
 
 
 def _plots(frame, definition: dict) -> list[tuple[str, bytes]]:
-    from geometry.plotting import png_bytes, subplots
+    from aeroshell.geometry.plotting import png_bytes, subplots
 
     factors = list(definition.get("factors", {}))
     numeric = [f for f in factors if frame[f].map(lambda v: isinstance(v, (int, float))
@@ -189,7 +189,7 @@ def build_report(folder) -> ReportFiles:
 
     Nothing is written: :func:`write_report` (or ``aeroshell report``, which writes all the
     files or none) writes the result. Raises ``ValueError`` if ``folder`` holds no study store
-    and :class:`~studies.store.StoreError` (one line naming the file) for a damaged one.
+    and :class:`~aeroshell.studies.store.StoreError` (one line naming the file) for a damaged one.
     """
     folder = Path(folder)
     if not (folder / FILENAME).is_file():
@@ -203,12 +203,12 @@ def build_report(folder) -> ReportFiles:
     if not len(frame):
         plots = []
     elif kind == "size":
-        from studies import figures, headlines
+        from aeroshell.studies import figures, headlines
 
         plots = figures.all_figures(frame)
         extra = _headline_html(headlines.table(frame))
     elif kind == "dispersion":
-        from studies import dispersions
+        from aeroshell.studies import dispersions
 
         plots = [("dispersion", dispersions.png(frame))]
         extra = _dispersion_html(dispersions.summary(frame))
@@ -252,7 +252,7 @@ def write_report(folder) -> dict:
     Returns ``{"html": path, "csv": path, "plots": [paths], "n_ok": n, "n_failed": n}``.
     Raises ``ValueError`` if ``folder`` holds no study store.
     """
-    from geometry.files import atomic_path
+    from aeroshell.geometry.files import atomic_path
 
     rep = build_report(folder)
     for name, data in rep.files.items():
@@ -265,8 +265,7 @@ def headlines_of(folders) -> list[dict]:
     """The headline table over several study folders (``paper-trades``, ``ellipsled-scaling``,
     ``sensitivity``, ``fpa-dispersion``): each headline from the folder that has its cases."""
     import pandas as pd
-
-    from studies import headlines
+    from aeroshell.studies import headlines
 
     frames = []
     for folder in folders:
@@ -284,7 +283,7 @@ def headlines_of(folders) -> list[dict]:
 
 def headlines_markdown(folders) -> str:
     """:func:`headlines_of` as a markdown table (paper, aeroshell, difference, detail):
-    :func:`studies.tables.headlines`."""
-    from studies import tables
+    :func:`aeroshell.studies.tables.headlines`."""
+    from aeroshell.studies import tables
 
     return tables.headlines(headlines_of(folders))

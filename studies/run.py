@@ -12,10 +12,10 @@ import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
-from studies import evaluators
-from studies import executors as _dask_registered  # noqa: F401 - registers "dask"
-from studies.store import Store
-from studies.study import Case, Study, check_limits, expand
+from aeroshell.studies import evaluators
+from aeroshell.studies import executors as _dask_registered  # noqa: F401 - registers "dask"
+from aeroshell.studies.store import Store
+from aeroshell.studies.study import Case, Study, check_limits, expand
 
 
 @dataclass(frozen=True)
@@ -71,13 +71,13 @@ def run(study: Study, folder, executor=None, retry_failed: bool = False,
     Parameters
     ----------
     study
-        The study (:func:`studies.study.load`).
+        The study (:func:`aeroshell.studies.study.load`).
     folder
         Its folder; ``folder/results.sqlite`` is the store (resumed when present).
     executor
-        A :mod:`sizing.executors` executor (``map(fn, items, catch) -> (index, result)`` as
-        they finish; ``sizing.executors.get("joblib", 2)``, or ``"dask"`` once
-        :mod:`studies.executors` is imported); default serial. Not closed here.
+        A :mod:`aeroshell.sizing.executors` executor (``map(fn, items, catch) -> (index, result)``
+        as they finish; ``aeroshell.sizing.executors.get("joblib", 2)``, or ``"dask"`` once
+        :mod:`aeroshell.studies.executors` is imported); default serial. Not closed here.
     retry_failed
         Re-run the cases recorded as failed.
     progress
@@ -90,11 +90,11 @@ def run(study: Study, folder, executor=None, retry_failed: bool = False,
         a later full run on the same folder computes only them.
 
     Everything is checked before the first case runs, in this order: the work limits
-    (:func:`studies.study.check_limits`, before the cases are expanded), colliding case ids
-    (:func:`studies.study.expand`), the evaluator (a custom one is imported only now), the
-    store (lock, definition digest, the recorded cases' settings).
+    (:func:`aeroshell.studies.study.check_limits`, before the cases are expanded), colliding case
+    ids (:func:`aeroshell.studies.study.expand`), the evaluator (a custom one is imported only now),
+    the store (lock, definition digest, the recorded cases' settings).
     """
-    from sizing import executors as sx
+    from aeroshell.sizing import executors as sx
 
     check_limits(study)
     cases = expand(study)

@@ -7,19 +7,19 @@ the key path with a "did you mean" suggestion (``difflib``), a value of the wron
 of range one line with the valid range. A custom evaluator (``"module:function"``) has no
 schema: its settings are its own.
 
-The settings of ``size`` and ``dispersion`` are those of :mod:`studies.sizing_cases` (read
-from its docstring and code, not restructured here), :func:`studies.evaluators.size` and
-:mod:`studies.dispersions`; ``packaging`` those of :func:`studies.evaluators.packaging`.
-The ranges are the physical ones the evaluators themselves enforce where they do (e.g.
-``fpa_deg`` in (-90, 0) deg, ``fpa_offset_deg`` in [-5, 5] deg, ``population`` in
-[4, 100000]); elsewhere a generous bound that only refuses nonsense (an entry mass of
-1e300 t), never a design.
+The settings of ``size`` and ``dispersion`` are those of :mod:`aeroshell.studies.sizing_cases` (read
+from its docstring and code, not restructured here), :func:`aeroshell.studies.evaluators.size` and
+:mod:`aeroshell.studies.dispersions`; ``packaging`` those of
+:func:`aeroshell.studies.evaluators.packaging`. The ranges are the physical ones the evaluators
+themselves enforce where they do (e.g. ``fpa_deg`` in (-90, 0) deg, ``fpa_offset_deg`` in [-5, 5]
+deg, ``population`` in [4, 100000]); elsewhere a generous bound that only refuses nonsense (an entry
+mass of 1e300 t), never a design.
 
 Work estimate (:func:`flights_per_case`): the number of trajectory integrations one case
-costs, for the up-front work limit of :func:`studies.study.check_limits`.
+costs, for the up-front work limit of :func:`aeroshell.studies.study.check_limits`.
 
 The generic part (:class:`Setting`, the range text, "did you mean", the check of one value)
-is :mod:`geometry.schema`, shared with the case files. Standard library only (``aeroshell
+is :mod:`aeroshell.geometry.schema`, shared with the case files. Standard library only (``aeroshell
 study`` validates a file without loading numpy).
 """
 
@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 
-from geometry.schema import Setting, check_value, is_number, suggestion
+from aeroshell.geometry.schema import Setting, check_value, is_number, suggestion
 
 __all__ = ["SCHEMAS", "Setting", "check_table", "check_value", "flights_per_case",
            "suggestion"]
@@ -37,15 +37,15 @@ def _pos(unit: str = "", high: float | None = None) -> Setting:
     return Setting("number", 0.0, high, low_open=True, unit=unit)
 
 
-#: Decelerators of :data:`studies.sizing_cases.DECELERATORS` and vehicles of ``VEHICLES``
+#: Decelerators of :data:`aeroshell.studies.sizing_cases.DECELERATORS` and vehicles of ``VEHICLES``
 #: (copied: this module must not import numpy through sizing_cases; a unit test compares).
 DECELERATORS = ("iad20", "iad30", "iad50", "srp", "none")
 VEHICLES = ("sphere_cone_10m", "ellipsled_10x30")
-#: :data:`sizing.ledger.MULTIPLIER_GROUPS` and ``nominal`` (compared by a unit test).
+#: :data:`aeroshell.sizing.ledger.MULTIPLIER_GROUPS` and ``nominal`` (compared by a unit test).
 PERTURB = ("nominal", "tps", "structure", "backshell", "iad", "parachute", "propulsion", "rcs",
            "propellant")
 
-#: Settings of a sizing case (studies.sizing_cases.problem and evaluators.size).
+#: Settings of a sizing case (aeroshell.studies.sizing_cases.problem and evaluators.size).
 SIZE = {
     "case": Setting("string"),
     "vehicle": Setting("choice|table", choices=VEHICLES),
@@ -70,11 +70,12 @@ SIZE = {
     "landing_elevation_m": Setting("number", -9.0e3, 22.0e3, unit="m"),
     "iad_mass_model": Setting("choice", choices=("elements", "paper-implied")),
     "iad_mass_fraction": Setting("number", 0.0, 1.0, low_open=True, high_open=True),
-    "restarts": Setting("integer", 1, 20),  # best of N GA runs (studies.evaluators.size)
+    "restarts": Setting("integer", 1, 20),  # best of N GA runs (aeroshell.studies.evaluators.size)
     "case_label": Setting("string"),  # set by [[cases]] (its label)
 }
 
-#: The dispersion evaluator: a size case plus its 1-sigma spreads (studies.dispersions.SIGMAS).
+#: The dispersion evaluator: a size case plus its 1-sigma spreads
+#: (aeroshell.studies.dispersions.SIGMAS).
 DISPERSION = {
     **SIZE,
     **{k: Setting("number", 0.0, 10.0) for k in
@@ -85,7 +86,7 @@ DISPERSION = {
     "design": Setting("table"),
 }
 
-#: The packaging evaluator (studies.evaluators.packaging).
+#: The packaging evaluator (aeroshell.studies.evaluators.packaging).
 PACKAGING = {
     "vehicle": Setting("table"),
     "entry_mass_t": _pos("t", 1.0e4),

@@ -1,7 +1,7 @@
 """A study's settings -> a sizing problem: a sizing case file with the study's overrides.
 
 A case of the ``size`` evaluator is a sizing case (the format of ``aeroshell/cases/*.toml``:
-``[flight]``, ``[sizing]``, ``[optimisation]``, read by :func:`sizing.flight_sizing.load`)
+``[flight]``, ``[sizing]``, ``[optimisation]``, read by :func:`aeroshell.sizing.flight_sizing.load`)
 changed by the study's settings. The paper's two trade vehicles ship as
 ``studies/cases/paper_blunt.toml`` and ``paper_slender.toml``.
 
@@ -28,14 +28,14 @@ decelerator
 k_structure, k_backshell
     The slender-body factors (Eqs. 3 and 5), replacing the case's.
 perturb, perturb_factor
-    A sizing-model group (:data:`sizing.ledger.MULTIPLIER_GROUPS`, or ``nominal``) multiplied
-    by ``perturb_factor`` (default 1.1: the paper's +10 %).
+    A sizing-model group (:data:`aeroshell.sizing.ledger.MULTIPLIER_GROUPS`, or ``nominal``)
+    multiplied by ``perturb_factor`` (default 1.1: the paper's +10 %).
 multipliers
     ``{group: factor}``, more than one at once.
 iad_mass_model, iad_mass_fraction
     The IAD mass model (``elements``: Eq. 6 from aeroshell's element models; ``paper-implied``:
     ``iad_mass_fraction x m0``, calibrated to the paper's text, default 0.25/7 = 0.0357;
-    :class:`sizing.ledger.SizingConfig`), replacing the case's ``[sizing]`` keys.
+    :class:`aeroshell.sizing.ledger.SizingConfig`), replacing the case's ``[sizing]`` keys.
 tw_limit
     Thrust-to-weight limit of the descent and the retropropulsion (Mars weight, default 3).
 landing_elevation_m
@@ -54,7 +54,7 @@ import math
 from importlib import resources
 from pathlib import Path
 
-from geometry import validate
+from aeroshell.geometry import validate
 
 #: The vehicles of the paper's trades and their case files.
 VEHICLES = {"sphere_cone_10m": "paper_blunt", "ellipsled_10x30": "paper_slender"}
@@ -64,7 +64,7 @@ DECELERATORS = {"iad20": 20.0, "iad30": 30.0, "iad50": 50.0, "srp": None, "none"
 
 def case_path(name: str) -> str:
     """The file (or built-in flight case name) a ``case`` setting names."""
-    own = resources.files("studies") / "cases" / f"{name}.toml"
+    own = resources.files("aeroshell.studies") / "cases" / f"{name}.toml"
     if own.is_file():
         return str(own)
     return name
@@ -75,7 +75,7 @@ def case_path(name: str) -> str:
 def _base(case: str):
     """The case's SizingProblem, read once per process (a mesh heating model solves the
     vehicle's aerothermal database when the case is read)."""
-    from sizing import flight_sizing
+    from aeroshell.sizing import flight_sizing
 
     return flight_sizing.load(case_path(case))
 
@@ -85,8 +85,7 @@ def _iad_table(shape, diameter: float) -> tuple[tuple, tuple]:
     """(mach, CD on pi D²/4) of the vehicle with a tension cone: aeroshell's panel solution,
     once per process (the flight would otherwise mesh and solve it on every trajectory)."""
     import numpy as np
-
-    from trajectory import decelerators
+    from aeroshell.trajectory import decelerators
 
     a = decelerators.iad_aero(shape, diameter)
     cd = np.asarray(a.cd)[:, 0] * a.area / (math.pi * diameter**2 / 4.0)
@@ -95,13 +94,13 @@ def _iad_table(shape, diameter: float) -> tuple[tuple, tuple]:
 
 @functools.lru_cache(maxsize=32)
 def _iad_properties(shape, diameter: float) -> dict:
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     return shapes.IADVehicle(body=shape, iad_diameter=diameter).properties()
 
 
 def _decelerator(spec, flight, tw: float):
-    from trajectory import decelerators as dc
+    from aeroshell.trajectory import decelerators as dc
 
     if spec is None:
         return flight.decelerator
@@ -136,7 +135,7 @@ def _scaled_heating(case: str, flight, shape, sc: float):
     """The case's heating on the vehicle scaled by ``sc``: Sutton-Graves (q ~ R_n^-1/2) moves
     its grid by ``-ln(sc)/2``; a mesh model is solved again on the scaled shape (turbulent
     acreage heating scales otherwise, about as the running length^-1/5)."""
-    from trajectory import heating
+    from aeroshell.trajectory import heating
 
     grid = _mesh_heating(case, flight.alpha_deg, shape, sc)
     if grid is not None:
@@ -151,7 +150,7 @@ def _mesh_heating(case: str, alpha_deg: float, shape, sc: float):
     """A mesh heating model of ``case`` solved on the scaled ``shape`` (None: Sutton-Graves)."""
     import tomllib
 
-    from trajectory import flight_case
+    from aeroshell.trajectory import flight_case
 
     table = dict(tomllib.loads(Path(case_path(case)).read_text()).get("flight", {})
                  .get("heating", {}))
@@ -162,7 +161,7 @@ def _mesh_heating(case: str, alpha_deg: float, shape, sc: float):
         raise ValueError(f"scale: the heating model {model!r} of {case} cannot be scaled "
                          "(use sutton-graves or mesh)")
     if "shape" in table:
-        from geometry import shapes
+        from aeroshell.geometry import shapes
 
         shape = shapes.from_spec(table.pop("shape")).scaled(sc)
     for key in ("max_edge", "nose_radius"):
@@ -175,7 +174,7 @@ def ga_options(problem, seed: int, initial=()):
     """The GA options of a sizing problem's ``ga`` settings (population, generations; default
     24 and 15) for one serial run from ``seed`` (reduced mod 2**32), optionally seeded with
     ``initial`` designs."""
-    from sizing import optimise as op
+    from aeroshell.sizing import optimise as op
 
     ga = dict(problem.ga)
     return op.GAOptions(population=int(ga.get("population", 24)),
@@ -184,10 +183,11 @@ def ga_options(problem, seed: int, initial=()):
 
 
 def problem(settings: dict):
-    """The :class:`sizing.flight_sizing.SizingProblem` of a study case (see the module doc)."""
-    from sizing import flight_sizing as fs
-    from sizing import ledger as lg
-    from trajectory import decelerators as dc
+    """The :class:`aeroshell.sizing.flight_sizing.SizingProblem` of a study case (see the module
+    doc)."""
+    from aeroshell.sizing import flight_sizing as fs
+    from aeroshell.sizing import ledger as lg
+    from aeroshell.trajectory import decelerators as dc
 
     s = dict(settings)
     vehicle = s.get("vehicle")

@@ -1,4 +1,4 @@
-"""Measures of the paper's statements (:mod:`studies.paper_statements`) over a study's
+"""Measures of the paper's statements (:mod:`aeroshell.studies.paper_statements`) over a study's
 results frame: each returns ``(value, detail)``, or ``None`` when the frame does not hold the
 cases it needs; and the agreement tests the statements use.
 
@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import math
 
-from studies import headlines as hl
-from studies import tables
+from aeroshell.studies import headlines as hl
+from aeroshell.studies import tables
 
 BLUNT, SLENDER = hl.BLUNT, hl.SLENDER
 ORBIT, DIRECT = 4.0, 6.75

@@ -91,7 +91,7 @@ class Study:
         starting with ``.``/``-``): it names the default folder ``runs/NAME``, so it is one
         plain path component; the store refuses to mix two studies of different names.
     evaluate
-        A built-in evaluator name (:data:`studies.evaluators.EVALUATORS`) or
+        A built-in evaluator name (:data:`aeroshell.studies.evaluators.EVALUATORS`) or
         ``"package.module:function"`` taking a :class:`Case` and returning a dict of numbers.
     seed
         Non-negative integer; per-case seeds are spawned from it.
@@ -245,9 +245,9 @@ def check_case_ids(study: Study, where: str | None = None) -> list:
 
 def estimated_flights(study: Study) -> int:
     """Trajectory integrations the study would cost (cases x
-    :func:`studies.settings_schema.flights_per_case`, the most expensive level of each
+    :func:`aeroshell.studies.settings_schema.flights_per_case`, the most expensive level of each
     factor counted for every case): an upper bound, computed without expanding the cases."""
-    from studies import settings_schema as sch
+    from aeroshell.studies import settings_schema as sch
 
     worst = dict(study.fixed)
     for name, levels in study.factors.items():
@@ -270,7 +270,7 @@ def check_limits(study: Study, where: str | None = None) -> None:
     flights (:func:`estimated_flights`) than ``AEROSHELL_MAX_STUDY_FLIGHTS`` (default
     :data:`DEFAULT_MAX_STUDY_FLIGHTS`). ``where`` starts the message (default ``study
     NAME``)."""
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     where = f"study {study.name!r}" if where is None else where
     n = study.n_cases
@@ -291,7 +291,7 @@ def check_limits(study: Study, where: str | None = None) -> None:
 
 def names() -> list[str]:
     """Names of the built-in studies (``studies/builtin/*.toml``)."""
-    folder = resources.files("studies") / "builtin"
+    folder = resources.files("aeroshell.studies") / "builtin"
     return sorted(Path(str(p)).stem for p in folder.iterdir() if str(p).endswith(".toml"))
 
 
@@ -311,8 +311,8 @@ def _data(name_or_path: str) -> dict:
         if name_or_path not in valid:
             raise ValueError(f"unknown study {name_or_path!r}; built-in studies: "
                              f"{', '.join(valid)} (or give a .toml file)")
-        text = (resources.files("studies") / "builtin" / f"{name_or_path}.toml").read_text()
-    from geometry.schema import read_toml
+        text = (resources.files("aeroshell.studies") / "builtin" / f"{name_or_path}.toml").read_text()
+    from aeroshell.geometry.schema import read_toml
 
     return read_toml(text, f"study {str(name_or_path)!r}")  # a syntax error or deep nesting
 
@@ -348,7 +348,7 @@ def load(name_or_path: str, quick: bool = False, reading: str | None = None) -> 
     ValueError
         An unknown name (the message lists the built-in studies), a file that is not valid
         TOML, an unknown key, a table of the wrong type, an unknown setting or a value out
-        of range for a built-in evaluator (:mod:`studies.settings_schema`, with a "did you
+        of range for a built-in evaluator (:mod:`aeroshell.studies.settings_schema`, with a "did you
         mean"), a malformed ``evaluate``, or a study that fails :class:`Study` validation.
         A custom evaluator is never imported here.
     """
@@ -357,13 +357,13 @@ def load(name_or_path: str, quick: bool = False, reading: str | None = None) -> 
     where = f"study {str(name_or_path)!r}:"
     unknown = sorted(set(data) - _KEYS)
     if unknown:
-        from studies.settings_schema import suggestion
+        from aeroshell.studies.settings_schema import suggestion
 
         raise ValueError(f"{where} unknown keys {', '.join(unknown)}"
                          f"{suggestion(unknown[0], _KEYS) if len(unknown) == 1 else ''}; "
                          f"valid keys: {', '.join(sorted(_KEYS))}")
     if not isinstance(data.get("description", ""), str):
-        from geometry.schema import short
+        from aeroshell.geometry.schema import short
 
         raise ValueError(f"{where} description must be a string, got "
                          f"{short(data['description'])}")
@@ -407,7 +407,7 @@ def load(name_or_path: str, quick: bool = False, reading: str | None = None) -> 
 
 
 def _check_evaluate(where: str, evaluate) -> None:
-    from studies.evaluators import EVALUATORS
+    from aeroshell.studies.evaluators import EVALUATORS
 
     if isinstance(evaluate, str) and (evaluate in EVALUATORS
                                       or re.fullmatch(CUSTOM_FORM, evaluate)):
@@ -431,8 +431,8 @@ def _case_list(where: str, path: str, v) -> list:
 def _check_settings(where: str, evaluate: str, fixed: dict, factors: dict, cases: list,
                     prefix: str) -> None:
     """Every key of a built-in evaluator's tables is one of its settings, of its type and
-    range (:mod:`studies.settings_schema`)."""
-    from studies import settings_schema as sch
+    range (:mod:`aeroshell.studies.settings_schema`)."""
+    from aeroshell.studies import settings_schema as sch
 
     sch.check_table(f"{where} [{prefix}fixed]", evaluate, fixed)
     for name, levels in factors.items():

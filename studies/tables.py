@@ -1,8 +1,8 @@
 """Markdown tables of study results, for the generated blocks of the docs.
 
-Each builder takes a results frame (a study store's :meth:`studies.store.Store.frame` after
-:func:`studies.report._flat`, or the ``results.csv`` a report wrote, read back with pandas)
-and returns markdown text. ``docs/regenerate_studies.py`` puts them between the
+Each builder takes a results frame (a study store's :meth:`aeroshell.studies.store.Store.frame`
+after :func:`aeroshell.studies.report._flat`, or the ``results.csv`` a report wrote, read back with
+pandas) and returns markdown text. ``docs/regenerate_studies.py`` puts them between the
 ``<!-- BEGIN generated:NAME -->`` and ``<!-- END generated:NAME -->`` markers of README.md,
 docs/studies.md and docs/sizing.md, so every number those blocks show comes from a stored
 run of the shipped code. A builder given a frame without the cases it needs says so instead
@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 
-from studies import headlines as hl
+from aeroshell.studies import headlines as hl
 
 #: Row labels of the shapes and entries of the paper's trades.
 SHAPES = {hl.BLUNT: "sphere-cone", hl.SLENDER: "ellipsled"}
@@ -43,7 +43,7 @@ def missing(study: str) -> str:
 
 
 def headlines(rows: list[dict]) -> str:
-    """:func:`studies.headlines.table` rows as a markdown table."""
+    """:func:`aeroshell.studies.headlines.table` rows as a markdown table."""
     lines = ["| result | paper | aeroshell | difference | detail |", "|---|---|---|---|---|"]
     for r in rows:
         unit = f" {r['unit']}" if r["aeroshell"] is not None and r["unit"] != "-" else ""
@@ -302,7 +302,7 @@ def monte_carlo(frame) -> str:
     the payload and every constraint margin of a dispersion study."""
     if "sample" not in frame or "payload" not in frame:
         return missing("monte-carlo")
-    from studies import dispersions
+    from aeroshell.studies import dispersions
 
     s = dispersions.summary(frame)
     if "payload" not in s:

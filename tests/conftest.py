@@ -48,7 +48,7 @@ def pytest_collection_modifyitems(config, items):
 @pytest.fixture(autouse=True, scope="session")
 def _strict_meshes():
     """Every mesh built during the tests passes the expensive validity checks."""
-    import geometry.mesh as gmesh
+    import aeroshell.geometry.mesh as gmesh
 
     old = gmesh.STRICT
     gmesh.STRICT = True

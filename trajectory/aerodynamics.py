@@ -1,6 +1,6 @@
 """Aerodynamics in flight: CD and CL at trim for the kernel, from aeroshell tables or constants.
 
-Everything here returns :class:`trajectory.segment.AeroArrays`: CD over Mach (and, for the
+Everything here returns :class:`aeroshell.trajectory.segment.AeroArrays`: CD over Mach (and, for the
 Pathfinder flight table, ln Kn), CL over Mach, on a reference area. Between Mach points the
 kernel interpolates linearly; a last point at ``mach = inf`` (an aeroshell table's hypersonic
 limit) is approached linearly in 1/Mach; below the first Mach and above the last finite one
@@ -13,9 +13,8 @@ import math
 import warnings
 
 import numpy as np
-
-from geometry import validate
-from trajectory.segment import AeroArrays
+from aeroshell.geometry import validate
+from aeroshell.trajectory.segment import AeroArrays
 
 
 def constant(cd: float, cl: float = 0.0, area: float = 1.0, ref_length: float = 1.0
@@ -51,7 +50,7 @@ def from_mach(mach, cd, cl=None, area: float = 1.0, ref_length: float = 1.0) -> 
 
 
 def from_aero_table(table, alpha_deg: float, area: float | None = None) -> AeroArrays:
-    """CD and CL against Mach from an :class:`aero.table.AeroTable` at one angle of attack
+    """CD and CL against Mach from an :class:`aeroshell.aero.table.AeroTable` at one angle of attack
     (its trim ``alpha_T``, deg) and sideslip 0; the table's reference area unless ``area``."""
     f = table.frame
     a = validate.number("alpha_deg", alpha_deg, "deg")
@@ -67,7 +66,7 @@ def from_aero_table(table, alpha_deg: float, area: float | None = None) -> AeroA
 def pathfinder_flight() -> AeroArrays:
     """The Pathfinder drag traced back from the flight, CD(Mach, Kn) (aero/data/README.md),
     on 5.526 m^2 with the Knudsen number on the 1.325 m base radius; no lift."""
-    from aero.reference_data import (
+    from aeroshell.aero.reference_data import (
         PATHFINDER_REFERENCE_AREA,
         PATHFINDER_REFERENCE_RADIUS,
         pathfinder_cd,
@@ -90,10 +89,10 @@ def panel_table(shape, mach=(2.0, 3.0, 5.0, 10.0, 20.0, np.inf), alpha_deg: floa
                 gamma: float = 1.29, area: float | None = None, max_edge: float | None = None,
                 model: str = "modified-newtonian"):
     """aeroshell's own panel solution: build the shape's mesh and its table at ``alpha_deg``
-    over ``mach`` (``aero.table.build_table``; the low-Mach warnings of the hypersonic
+    over ``mach`` (``aeroshell.aero.table.build_table``; the low-Mach warnings of the hypersonic
     models are silenced here, the validity limit is documented in docs/trajectory.md)."""
-    from aero import flow, panel
-    from aero.table import build_table
+    from aeroshell.aero import flow, panel
+    from aeroshell.aero.table import build_table
 
     mesh = shape.build(max_edge=max_edge)
     ref = panel.Reference(shape.reference_area if area is None else area,
@@ -117,7 +116,7 @@ def nose_radius_of(shape) -> float:
 
 def ballistic_coefficient(mass: float, aero: AeroArrays, mach: float = math.inf) -> float:
     """m / (CD A) (kg/m^2) at a Mach number (continuum CD)."""
-    from trajectory import eom_tables
+    from aeroshell.trajectory import eom_tables
 
     cd = eom_tables.interp1(float(mach), aero.mach, np.ascontiguousarray(aero.cd[:, 0]))
     return mass / (cd * aero.area)

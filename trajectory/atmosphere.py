@@ -29,8 +29,7 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-
-from geometry import validate
+from aeroshell.geometry import validate
 
 #: Universal gas constant (J/mol/K) and Avogadro's number (1/mol), CODATA 2018.
 R_UNIVERSAL = 8.314462618
@@ -101,7 +100,8 @@ class Atmosphere:
 
     @property
     def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(atm, atmp)`` for :func:`trajectory.eom_tables.atm_eval` (see its docstring)."""
+        """``(atm, atmp)`` for :func:`aeroshell.trajectory.eom_tables.atm_eval` (see its
+        docstring)."""
         return self._arrays
 
     def shifted(self, dh: float, name: str | None = None) -> Atmosphere:
@@ -125,7 +125,7 @@ class Atmosphere:
     def at(self, altitude) -> dict[str, np.ndarray]:
         """Density, pressure, temperature and speed of sound at altitudes (m), as the
         kernel sees them."""
-        from trajectory import eom_tables
+        from aeroshell.trajectory import eom_tables
 
         h = np.atleast_1d(np.asarray(altitude, dtype=float))
         res = eom_tables.atm_eval_many(h, *self._arrays)
@@ -219,9 +219,10 @@ def pathfinder(datum: str = "sphere") -> Atmosphere:
     ``datum="sphere"``: against ``altitude_tacode`` (column 3: above the 3396.0 km sphere in
     the frame of the entry state; the ground at :data:`PATHFINDER_GROUND_COLUMN3`).
     ``datum="areoid"``: against height above the MOLA areoid, the height above the landing
-    site plus the site's MOLA elevation (:data:`trajectory.datum.PATHFINDER_ELEVATION_MOLA`):
-    column 3 + 7.482 km - 3.682 km (docs/trajectory.md, "Where the ground is")."""
-    from trajectory.datum import PATHFINDER_ELEVATION_MOLA
+    site plus the site's MOLA elevation
+    (:data:`aeroshell.trajectory.datum.PATHFINDER_ELEVATION_MOLA`): column 3 + 7.482 km - 3.682 km
+    (docs/trajectory.md, "Where the ground is")."""
+    from aeroshell.trajectory.datum import PATHFINDER_ELEVATION_MOLA
 
     d = pathfinder_data()
     validate.choice("pathfinder atmosphere datum", datum, ("sphere", "areoid"))
@@ -233,7 +234,7 @@ def pathfinder(datum: str = "sphere") -> Atmosphere:
 def pathfinder_data() -> np.ndarray:
     """The raw table ``trajectory/data/pathfinder_atmosphere.dat`` (701 x 13, units of its
     header: s, km, km, deg, deg, kg/m^3 ..., Pa, K ..., g/mol)."""
-    text = (resources.files("trajectory") / "data" / "pathfinder_atmosphere.dat").read_text()
+    text = (resources.files("aeroshell.trajectory") / "data" / "pathfinder_atmosphere.dat").read_text()
     rows = [line.split() for line in text.splitlines() if line.strip() and line[0] != "#"]
     return np.array(rows, dtype=float)
 

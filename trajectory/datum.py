@@ -11,8 +11,8 @@ Three altitudes
 The areoid
 ----------
 :func:`areoid_radius` is the rotating-J2 equipotential of the gravity field of
-:data:`trajectory.planet.MARS` (GM, J2 R², rotation) through the MOLA mean equatorial radius
-:data:`MOLA_EQUATORIAL_RADIUS` = 3396.000 km (the MOLA areoid's reference: Smith et al., J.
+:data:`aeroshell.trajectory.planet.MARS` (GM, J2 R², rotation) through the MOLA mean equatorial
+radius :data:`MOLA_EQUATORIAL_RADIUS` = 3396.000 km (the MOLA areoid's reference: Smith et al., J.
 Geophys. Res. 106(E10), 23689, 2001). It is 17.8 km lower at the poles than at the equator.
 The real areoid has higher harmonics (Tharsis): at the Mars Pathfinder site the
 published numbers, radius 3389.72 km at elevation -3.682 km MOLA, give a local areoid radius of
@@ -34,7 +34,7 @@ With a site, an atmosphere table is read as heights above the MOLA areoid (MarsG
 convention), and moved onto the flight's sphere by :attr:`Datum.areoid_offset`. The Pathfinder
 profile is referenced through its own site: height above the areoid = height above the
 Pathfinder landing site + the site's MOLA elevation (-3.682 km)
-(:func:`trajectory.atmosphere.pathfinder` with ``datum="areoid"``).
+(:func:`aeroshell.trajectory.atmosphere.pathfinder` with ``datum="areoid"``).
 """
 
 from __future__ import annotations
@@ -42,8 +42,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from geometry import validate
-from trajectory.planet import MARS, Planet
+from aeroshell.geometry import validate
+from aeroshell.trajectory.planet import MARS, Planet
 
 #: The MOLA areoid's mean equatorial radius (m): Smith et al. (2001), J. Geophys. Res.
 #: 106(E10), 23689-23722.
@@ -182,4 +182,4 @@ def site_datum(planet: Planet, elevation_mola: float, source: str, lat_deg: floa
                      lat_deg)
     return Datum(planet.radius, areoid_radius(lat_deg), e, source,
                  f"rotating-J2 equipotential through {MOLA_EQUATORIAL_RADIUS / 1e3:.3f} km at "
-                 f"{lat_deg:.3f} deg (trajectory.datum.areoid_radius)", lat_deg)
+                 f"{lat_deg:.3f} deg (aeroshell.trajectory.datum.areoid_radius)", lat_deg)

@@ -1,6 +1,6 @@
 """Supersonic decelerators: a tension-cone IAD, a disk-gap-band parachute, retropropulsion.
 
-Each is a frozen, validated dataclass that :func:`trajectory.fly.fly` turns into a flight
+Each is a frozen, validated dataclass that :func:`aeroshell.trajectory.fly.fly` turns into a flight
 segment (the paper, section III.C.3):
 
 - :class:`IAD`: deployed when the Mach number falls through ``deploy_mach`` (5 in the
@@ -25,9 +25,8 @@ from dataclasses import dataclass
 from importlib import resources
 
 import numpy as np
-
-from geometry import validate
-from trajectory.segment import AeroArrays
+from aeroshell.geometry import validate
+from aeroshell.trajectory.segment import AeroArrays
 
 #: Viking DGB qualification box: Mach and dynamic pressure (Pa) at deployment (the paper).
 VIKING_BOX_MACH = (1.4, 2.1)
@@ -35,7 +34,7 @@ VIKING_BOX_Q = (250.0, 700.0)
 
 
 def _read_csv(name: str) -> tuple[list[str], np.ndarray]:
-    text = (resources.files("trajectory") / "data" / name).read_text()
+    text = (resources.files("aeroshell.trajectory") / "data" / name).read_text()
     lines = [s for s in text.splitlines() if s.strip() and not s.startswith("#")]
     header = [h.strip() for h in lines[0].split(",")]
     return header, np.array([[float(x) for x in s.split(",")] for s in lines[1:]])
@@ -101,7 +100,7 @@ class IAD:
 
     def aero(self, body_shape=None, gamma: float = 1.29) -> AeroArrays:
         """The deployed vehicle's aerodynamics: the user table, or :func:`iad_aero`."""
-        from trajectory import aerodynamics
+        from aeroshell.trajectory import aerodynamics
 
         if len(self.mach):
             return aerodynamics.from_mach(self.mach, self.cd, None, self.area, self.diameter)
@@ -114,10 +113,10 @@ class IAD:
 def iad_aero(body_shape, diameter: float, mach=(2.0, 3.0, 5.0, 10.0), gamma: float = 1.29,
              max_edge: float | None = None) -> AeroArrays:
     """CD(Mach) of a rigid body with a tension cone of ``diameter`` (m) attached
-    (``geometry.shapes.IADVehicle``), modified Newtonian at alpha 0 on the deployed area
-    (``aero.table.build_table``). Mach below the first point holds the first value."""
-    from geometry import shapes
-    from trajectory import aerodynamics
+    (``aeroshell.geometry.shapes.IADVehicle``), modified Newtonian at alpha 0 on the deployed area
+    (``aeroshell.aero.table.build_table``). Mach below the first point holds the first value."""
+    from aeroshell.geometry import shapes
+    from aeroshell.trajectory import aerodynamics
 
     body = getattr(body_shape, "body", body_shape)
     veh = shapes.IADVehicle(body=body, iad_diameter=diameter)
@@ -221,8 +220,8 @@ class Retropropulsion:
         object.__setattr__(self, "throttle", tuple(th))
 
     def thrust_model(self, entry_mass: float, surface_gravity: float):
-        """The kernel's :class:`trajectory.segment.Thrust` for this burn."""
-        from trajectory.segment import Thrust
+        """The kernel's :class:`aeroshell.trajectory.segment.Thrust` for this burn."""
+        from aeroshell.trajectory.segment import Thrust
 
         ct, frac = srp_fraction()
         v = np.array(self.velocities)[::-1].copy()

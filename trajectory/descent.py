@@ -23,11 +23,10 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from geometry import validate
-from trajectory import segment
-from trajectory.planet import G0
-from trajectory.segment import Event, Thrust
+from aeroshell.geometry import validate
+from aeroshell.trajectory import segment
+from aeroshell.trajectory.planet import G0
+from aeroshell.trajectory.segment import Event, Thrust
 
 V_STOP = 1e-3
 #: Time step (s) of the thrust search (bracket and secant iteration).
@@ -147,7 +146,7 @@ def solve(planet, atmosphere, aero, heating, y0, t0: float, entry_mass: float,
     planet, atmosphere, aero, heating
         As for the rest of the flight (``aero`` the vehicle in its descent configuration).
     y0, t0
-        State (:mod:`trajectory.eom` layout) and time (s) at the start of the burn.
+        State (:mod:`aeroshell.trajectory.eom` layout) and time (s) at the start of the burn.
     entry_mass
         Entry mass (kg), for the thrust-to-weight limit.
     gt

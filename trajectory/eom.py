@@ -1,5 +1,5 @@
 """The 3-DOF point-mass kernel (numba; arrays and floats only; it imports nothing of the
-project but its own table lookups, :mod:`trajectory.eom_tables`, re-exported here).
+project but its own table lookups, :mod:`aeroshell.trajectory.eom_tables`, re-exported here).
 
 State ``y`` (:data:`NY` = 8): radius r (m), east longitude (rad), planetocentric latitude
 (rad), speed relative to the rotating planet V (m/s), flight-path angle gamma (rad, positive
@@ -29,8 +29,8 @@ event therefore carries the truncation error of one RK4 step, nothing more. Peak
 deceleration, heat rate and dynamic pressure are refined by the vertex of the parabola
 through the three samples around the largest one.
 
-The small helpers (the table lookups of :mod:`trajectory.eom_tables`, the event functions) are
-inlined at the numba level (``inline="always"``): called as functions, each of their array
+The small helpers (the table lookups of :mod:`aeroshell.trajectory.eom_tables`, the event functions)
+are inlined at the numba level (``inline="always"``): called as functions, each of their array
 arguments costs a reference-count update, which measured 40 % of the right-hand side. The
 larger functions (:func:`rhs`, :func:`_rk4`, :func:`_locate`) are not inlined (inlining them
 took the compile from ~20 s to 11 min); :func:`integrate` hands them borrowed views
@@ -50,17 +50,16 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
-from numba.core import cgutils
-from numba.extending import intrinsic
-
-from trajectory.eom_tables import (
+from aeroshell.trajectory.eom_tables import (
     _FM,
     _interp2,
     atm_rho_t,
     heat_rate_ln,
     interp1,
 )
+from numba import njit
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 NY = 8
 # parameter vector indices

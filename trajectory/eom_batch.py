@@ -1,7 +1,7 @@
 """Many entry segments at once (an optimiser's population): :func:`integrate_batch`.
 
-A numba ``prange`` over trajectories, each the :func:`trajectory.eom.integrate` kernel with its
-own initial state, parameter vector and bank profile; the tables (atmosphere, aerodynamics,
+A numba ``prange`` over trajectories, each the :func:`aeroshell.trajectory.eom.integrate` kernel
+with its own initial state, parameter vector and bank profile; the tables (atmosphere, aerodynamics,
 heating) and the events are shared. No history is kept: final state, status, terminal event,
 event states and peaks per trajectory. Arrays and floats only; no project imports but the
 kernel module.
@@ -10,10 +10,9 @@ kernel module.
 from __future__ import annotations
 
 import numpy as np
+from aeroshell.trajectory.eom import NSTATS, NY, integrate
+from aeroshell.trajectory.eom_tables import _FM
 from numba import njit, prange
-
-from trajectory.eom import NSTATS, NY, integrate
-from trajectory.eom_tables import _FM
 
 
 @njit(cache=True, fastmath=_FM, parallel=True)
@@ -23,7 +22,7 @@ def integrate_batch(y0s, t0, t_end, dt, ps, atm, atmp, am, cd, lnkn, cl, d2m, d2
     """Integrate ``n = y0s.shape[0]`` trajectories (rows of ``y0s``, ``ps``, ``bank_vals``).
 
     Returns ``(yend (n, NY), status (n,), which (n,), t_final (n,), ev_y (n, ne, NY + 1),
-    stats (n, NSTATS))`` with the meanings of :func:`trajectory.eom.integrate`."""
+    stats (n, NSTATS))`` with the meanings of :func:`aeroshell.trajectory.eom.integrate`."""
     n = y0s.shape[0]
     ne = ev_kind.size
     yend = np.empty((n, NY))

@@ -1,8 +1,8 @@
 """Table lookups of the 3-DOF kernel (numba; arrays and floats only, no project imports):
 the atmosphere (cubic Hermite in ln rho, ln p, T on a uniform altitude grid, exponential
 beyond both ends), 1-D and 2-D interpolation with bisection, and the heating grid (ln q over
-ln rho, ln V, bilinear with linear extrapolation). :mod:`trajectory.eom` inlines them into its
-right-hand side; they are re-exported there.
+ln rho, ln V, bilinear with linear extrapolation). :mod:`aeroshell.trajectory.eom` inlines them into
+its right-hand side; they are re-exported there.
 """
 
 from __future__ import annotations

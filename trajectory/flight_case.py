@@ -13,9 +13,8 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-
-from geometry import schema, shapes, validate
-from trajectory import (
+from aeroshell.geometry import schema, shapes, validate
+from aeroshell.trajectory import (
     aerodynamics,
     atmosphere,
     datum,
@@ -25,7 +24,7 @@ from trajectory import (
     heating,
     planet,
 )
-from trajectory.fly import BankProfile, EntryState, FlightConfig
+from aeroshell.trajectory.fly import BankProfile, EntryState, FlightConfig
 
 #: The built-in case files: package data of the root package (``aeroshell/cases``).
 CASES_DIR = Path(str(resources.files("aeroshell").joinpath("cases")))
@@ -122,14 +121,14 @@ HEATING_MODELS = ("sutton-graves", "mesh", "database")
 
 def heating_from_table(d: dict, shape, alpha_deg: float = 0.0,
                        base: Path = Path(".")) -> heating.HeatingGrid:
-    """The ``[flight.heating]`` table -> a :class:`trajectory.heating.HeatingGrid`.
+    """The ``[flight.heating]`` table -> a :class:`aeroshell.trajectory.heating.HeatingGrid`.
 
     ``model``:
 
     - ``"sutton-graves"`` (default): laminar stagnation point, ``nose_radius`` (m; default the
       shape's, else 1 m);
     - ``"mesh"``: the peak heat flux over the vehicle's surface from the aerothermal solution
-      (``aero.heating``) on a mesh of ``shape`` (default the ``[flight.aero]`` shape) at
+      (``aeroshell.aero.heating``) on a mesh of ``shape`` (default the ``[flight.aero]`` shape) at
       ``alpha_deg`` (default the aero angle), in the ``regime`` ``laminar``, ``turbulent``
       (default) or ``auto``, with the ``edge`` state ``newtonian`` (default) or
       ``sonic-corner`` (``docs/heating.md``), meshed with ``max_edge`` (m; default D/40);
@@ -158,7 +157,7 @@ def heating_from_table(d: dict, shape, alpha_deg: float = 0.0,
                               -90.0, 90.0, "deg")
     quantity = validate.choice("[flight.heating] quantity", d.get("quantity", "peak"),
                                ("peak", "stagnation"))
-    from aero import heating_table
+    from aeroshell.aero import heating_table
 
     if model == "database":
         if "database" not in d:
@@ -170,7 +169,7 @@ def heating_from_table(d: dict, shape, alpha_deg: float = 0.0,
     if shape is None:
         raise ValueError("[flight.heating] model = 'mesh' needs a shape (here or in "
                          "[flight.aero])")
-    from aero import heating as aero_heating
+    from aeroshell.aero import heating as aero_heating
 
     rn = d.get("nose_radius")
     opt = aero_heating.HeatingOptions(
@@ -191,7 +190,7 @@ def _atmosphere(spec, base: Path, site: datum.Datum | None = None):
     """The ``atmosphere`` key. Without a site the table's heights are the sphere's altitudes
     (the old convention); with a site they are heights above the MOLA areoid, moved onto the
     sphere by ``site.areoid_offset`` (the Pathfinder profile through its own site's elevation:
-    :func:`trajectory.atmosphere.pathfinder`)."""
+    :func:`aeroshell.trajectory.atmosphere.pathfinder`)."""
     if spec == "pathfinder":
         atm = atmosphere.pathfinder()
         if site is None:
@@ -222,7 +221,7 @@ SITE_KEYS = {"elevation_mola", "source", "lat_deg", "ground_radius"}
 
 
 def site_from_table(d: dict, pl: planet.Planet, entry_lat_deg: float) -> datum.Datum:
-    """The ``[flight.site]`` table -> a :class:`trajectory.datum.Datum`.
+    """The ``[flight.site]`` table -> a :class:`aeroshell.trajectory.datum.Datum`.
 
     ``elevation_mola`` (m above the MOLA areoid, required), ``source`` (where that number
     comes from, required), ``lat_deg`` (the site's latitude for the areoid, default the entry

@@ -2,9 +2,9 @@
 every key, its type and its physical range, checked before any work (:func:`check`).
 
 The ranges refuse nonsense, never a design: where a dataclass of the flight already has a
-range (:class:`trajectory.fly.EntryState`, :class:`trajectory.decelerators.IAD`,
-:class:`trajectory.descent.GravityTurn`, ...) the schema has the same one; elsewhere a bound
-an order of magnitude or more beyond any Mars entry (each says where it comes from). The
+range (:class:`aeroshell.trajectory.fly.EntryState`, :class:`aeroshell.trajectory.decelerators.IAD`,
+:class:`aeroshell.trajectory.descent.GravityTurn`, ...) the schema has the same one; elsewhere a
+bound an order of magnitude or more beyond any Mars entry (each says where it comes from). The
 dataclasses still validate what they are given (the library's own callers); the schema gives
 a case file's user one line naming the file, the key path and the range.
 
@@ -18,11 +18,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from geometry.schema import Setting, Table, check_tree
+from aeroshell.geometry.schema import Setting, Table, check_tree
 
-#: The geometry's own size range (geometry.shape_base.SIZE_RANGE, 1 mm to 10 km).
+#: The geometry's own size range (aeroshell.geometry.shape_base.SIZE_RANGE, 1 mm to 10 km).
 LENGTH = Setting("number", 1e-3, 1e4, unit="m")
-#: A half angle or attach angle of a cone, strictly between 0 and 90 deg (geometry.shapes).
+#: A half angle or attach angle of a cone, strictly between 0 and 90 deg
+#: (aeroshell.geometry.shapes).
 CONE_ANGLE = Setting("number", 0.0, 90.0, low_open=True, high_open=True, unit="deg")
 #: Angle of attack: the panel and heating solvers' range, [-90, 90] deg.
 ALPHA = Setting("number", -90.0, 90.0, unit="deg")
@@ -40,13 +41,15 @@ MACH = Setting("numbers", 0.0, 1.0e3, low_open=True)
 #: A drag coefficient of a table (blunt bodies and parachutes: 0.3-2.5).
 CD = Setting("numbers", 0.0, 10.0, low_open=True)
 
-#: Planets of :data:`trajectory.flight_case.PLANETS` (copied without numpy; a unit test compares).
+#: Planets of :data:`aeroshell.trajectory.flight_case.PLANETS` (copied without numpy; a unit test
+#: compares).
 PLANETS = ("mars", "mars-pathfinder-frame", "mars-spherical")
-#: :data:`aero.heating.REGIMES` and :data:`aero.heating.EDGE_MODELS` (compared by a unit test).
+#: :data:`aeroshell.aero.heating.REGIMES` and :data:`aeroshell.aero.heating.EDGE_MODELS` (compared
+#: by a unit test).
 REGIMES = ("laminar", "turbulent", "auto")
 EDGE_MODELS = ("newtonian", "sonic-corner")
 
-#: Shape parameters by shape type (geometry.shapes; their own checks are the same ranges).
+#: Shape parameters by shape type (aeroshell.geometry.shapes; their own checks are the same ranges).
 SHAPE_PARAMS = {
     "SphereCone": {"diameter": LENGTH, "half_angle_deg": CONE_ANGLE, "nose_radius": LENGTH,
                    "shoulder_radius": Setting("number", 0.0, 1e4, unit="m"),
@@ -152,7 +155,7 @@ DESCENT = Table(
         "tol": Setting("number", 0.0, 1.0e3, low_open=True, unit="m")})})
 
 SITE = Table({
-    # MOLA: Hellas ~ -8.2 km to Olympus Mons ~ +21.2 km (trajectory.datum.site_datum)
+    # MOLA: Hellas ~ -8.2 km to Olympus Mons ~ +21.2 km (aeroshell.trajectory.datum.site_datum)
     "elevation_mola": Setting("number", -9000.0, 22000.0, unit="m"),
     "source": Setting("string"),
     "lat_deg": Setting("number", -90.0, 90.0, unit="deg"),

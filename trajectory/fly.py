@@ -3,12 +3,13 @@
 ``fly(config) -> FlightResult`` flies the paper's sequence (section III.B): the entry with a
 bank profile; a supersonic decelerator (IAD, parachute or retropropulsion) if there is one;
 then, at Mach 0.8 (or at 5 km if Mach 0.8 comes higher; or at the descent's own start Mach),
-the constant-thrust gravity turn to a soft touchdown (:mod:`trajectory.descent`). Skip-out,
-impact and "never reached Mach 0.8" end the flight as events with ``feasible = False`` and a
-reason, not as errors.
+the constant-thrust gravity turn to a soft touchdown (:mod:`aeroshell.trajectory.descent`).
+Skip-out, impact and "never reached Mach 0.8" end the flight as events with ``feasible = False`` and
+a reason, not as errors.
 
 ``fly_ballistic(...)`` is the one-call ballistic entry (the AMAT comparison, quick studies);
-A TOML case is read by :func:`trajectory.flight_case.load`; plots are :mod:`trajectory.plots`.
+A TOML case is read by :func:`aeroshell.trajectory.flight_case.load`; plots are
+:mod:`aeroshell.trajectory.plots`.
 """
 
 from __future__ import annotations
@@ -17,19 +18,18 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-
-from geometry import validate
-from trajectory import atmosphere as atm_mod
-from trajectory import datum as datum_mod
-from trajectory import descent as descent_mod
-from trajectory import eom, heating, segment
-from trajectory.decelerators import IAD, Parachute, Retropropulsion
-from trajectory.planet import G0, MARS, Planet, inertial_to_relative
-from trajectory.result import FlightResult, HistoryColumns, clean_json
-from trajectory.segment import AeroArrays, Event, Thrust
+from aeroshell.geometry import validate
+from aeroshell.trajectory import atmosphere as atm_mod
+from aeroshell.trajectory import datum as datum_mod
+from aeroshell.trajectory import descent as descent_mod
+from aeroshell.trajectory import eom, heating, segment
+from aeroshell.trajectory.decelerators import IAD, Parachute, Retropropulsion
+from aeroshell.trajectory.planet import G0, MARS, Planet, inertial_to_relative
+from aeroshell.trajectory.result import FlightResult, HistoryColumns, clean_json
+from aeroshell.trajectory.segment import AeroArrays, Event, Thrust
 
 #: History columns (other modules build on these names); altitudes in m above the reference
-#: sphere, the MOLA areoid and the ground (:mod:`trajectory.datum`).
+#: sphere, the MOLA areoid and the ground (:mod:`aeroshell.trajectory.datum`).
 HISTORY_COLUMNS = ("t", "altitude", "altitude_areoid", "altitude_agl", "speed", "fpa_deg",
                    "heading_deg", "lat_deg", "lon_deg", "mach", "density", "dynamic_pressure",
                    "deceleration_g", "heat_rate", "heat_load", "mass", "thrust", "alpha_deg",
@@ -128,25 +128,26 @@ class FlightConfig:
     mass
         Entry mass (kg), > 0.
     aero
-        The entry vehicle's aerodynamics (:class:`trajectory.segment.AeroArrays`, from
-        :mod:`trajectory.aerodynamics`).
+        The entry vehicle's aerodynamics (:class:`aeroshell.trajectory.segment.AeroArrays`, from
+        :mod:`aeroshell.trajectory.aerodynamics`).
     planet, atmosphere
-        :class:`trajectory.planet.Planet`, :class:`trajectory.atmosphere.Atmosphere`.
+        :class:`aeroshell.trajectory.planet.Planet`,
+        :class:`aeroshell.trajectory.atmosphere.Atmosphere`.
     bank
         :class:`BankProfile`.
     heating
-        :class:`trajectory.heating.HeatingGrid` (default Sutton-Graves on a 1 m nose).
+        :class:`aeroshell.trajectory.heating.HeatingGrid` (default Sutton-Graves on a 1 m nose).
     decelerator
         ``None``, :class:`IAD`, :class:`Parachute` or :class:`Retropropulsion`.
     descent
-        ``None`` (fly to the ground) or :class:`trajectory.descent.GravityTurn`.
+        ``None`` (fly to the ground) or :class:`aeroshell.trajectory.descent.GravityTurn`.
     ground_altitude
         Altitude of the ground on the planet's reference sphere (m); with ``datum`` it is
         ``datum.ground_altitude`` (the argument is ignored).
     datum
-        The landing site (:class:`trajectory.datum.Datum`: local MOLA areoid radius and the
-        ground's MOLA elevation); ``None``: the reference sphere as areoid, the ground at
-        ``ground_altitude`` on it (:func:`trajectory.datum.sphere_datum`).
+        The landing site (:class:`aeroshell.trajectory.datum.Datum`: local MOLA areoid radius and
+        the ground's MOLA elevation); ``None``: the reference sphere as areoid, the ground at
+        ``ground_altitude`` on it (:func:`aeroshell.trajectory.datum.sphere_datum`).
     alpha_deg
         Trim angle of attack (deg), reported in the history.
     shape
@@ -169,7 +170,7 @@ class FlightConfig:
         the flight has seen so far: ``heat_load`` (J/m²), ``q_max`` (Pa), ``q_deploy`` (Pa at
         the decelerator's deployment, or None), ``first`` (the first staging event: the
         hypersonic phase is over) and ``decelerator_jettisoned`` (bool). The drops are listed
-        in the summary's ``jettisons``. ``sizing.ledger.Jettison`` is the paper's.
+        in the summary's ``jettisons``. ``aeroshell.sizing.ledger.Jettison`` is the paper's.
     """
 
     name: str = "flight"
@@ -200,14 +201,14 @@ class FlightConfig:
         if m <= 0:
             raise ValueError(f"mass must be > 0 (kg), got {m:g}")
         if not isinstance(self.aero, AeroArrays):
-            raise ValueError("aero must be a trajectory.segment.AeroArrays "
-                             "(see trajectory.aerodynamics)")
+            raise ValueError("aero must be a aeroshell.trajectory.segment.AeroArrays "
+                             "(see aeroshell.trajectory.aerodynamics)")
         validate.number("ground_altitude", self.ground_altitude, "m")
         if self.datum is None:
             object.__setattr__(self, "datum", datum_mod.sphere_datum(self.planet,
                                                                      self.ground_altitude))
         elif not isinstance(self.datum, datum_mod.Datum):
-            raise ValueError("datum must be None or a trajectory.datum.Datum")
+            raise ValueError("datum must be None or a aeroshell.trajectory.datum.Datum")
         if abs(self.datum.sphere_radius - self.planet.radius) > 1e-6:
             raise ValueError(f"the site's sphere radius ({self.datum.sphere_radius:g} m) is not "
                              f"the planet's radius ({self.planet.radius:g} m)")
@@ -261,8 +262,8 @@ def fly(config: FlightConfig, history: bool | str = True, stride: int = 1) -> Fl
 
     ``history=True`` gives the history as a pandas DataFrame (:data:`HISTORY_COLUMNS`);
     ``history="columns"`` the same columns as numpy arrays
-    (:class:`trajectory.result.HistoryColumns`, what the sizing loop reads: no DataFrame is
-    built in an optimisation); ``history=False`` keeps only the summary. ``stride`` writes
+    (:class:`aeroshell.trajectory.result.HistoryColumns`, what the sizing loop reads: no DataFrame
+    is built in an optimisation); ``history=False`` keeps only the summary. ``stride`` writes
     every ``stride``-th step to the history.
     """
     cfg = config
@@ -456,7 +457,8 @@ def fly(config: FlightConfig, history: bool | str = True, stride: int = 1) -> Fl
     return FlightResult(hist, summary, cfg)
 
 
-#: Below this a peak tracker still holds its start value (trajectory.eom: -1e300): no sample.
+#: Below this a peak tracker still holds its start value (aeroshell.trajectory.eom: -1e300): no
+#: sample.
 _UNREACHED = -1e299
 
 
@@ -587,13 +589,13 @@ def fly_ballistic(mass: float, area: float, cd_of_mach, altitude: float, speed: 
     atmosphere
         ``"pathfinder"``, ``"exponential"`` or an :class:`Atmosphere`.
     planet
-        Default :data:`trajectory.planet.MARS`.
+        Default :data:`aeroshell.trajectory.planet.MARS`.
     nose_radius
         For Sutton-Graves heating (m).
     stop_time
         End the flight at this time (s), else at the ground.
     """
-    from trajectory import aerodynamics
+    from aeroshell.trajectory import aerodynamics
 
     if isinstance(cd_of_mach, AeroArrays):
         aero = replace(cd_of_mach, area=float(area))

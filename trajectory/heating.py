@@ -2,7 +2,7 @@
 
 A heating model is a table of ``ln q`` (q the heat flux, W/m^2) over ``ln rho`` (kg/m^3)
 and ``ln V`` (m/s). The kernel interpolates it bilinearly, extrapolating linearly beyond the
-grid (``trajectory.eom_tables.heat_rate``), and sets q = 0 where rho < :data:`RHO_MIN`
+grid (``aeroshell.trajectory.eom_tables.heat_rate``), and sets q = 0 where rho < :data:`RHO_MIN`
 (1e-14 kg/m^3).
 It integrates the heat load (J/m^2) and tracks the peak heat rate.
 
@@ -10,7 +10,7 @@ It integrates the heat load (J/m^2) and tracks the peak heat rate.
   ``q = k sqrt(rho / R_n) V^3``; ln q is linear in ln rho and ln V, so a 2 x 2 grid with
   linear extrapolation is exact everywhere.
 - :func:`from_database`: any object with ``flight_grid(alpha_deg, quantity="peak") ->
-  (ln_rho, ln_v, ln_q)`` (the aerothermal database of ``aero.heating``, the peak over the
+  (ln_rho, ln_v, ln_q)`` (the aerothermal database of ``aeroshell.aero.heating``, the peak over the
   body), taken by duck typing.
 """
 
@@ -20,8 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
-from geometry import validate
+from aeroshell.geometry import validate
 
 #: Below this density (kg/m^3) the heat flux is zero.
 RHO_MIN = 1e-14
@@ -61,7 +60,7 @@ class HeatingGrid:
 
     def rate(self, density, speed) -> np.ndarray:
         """Heat flux (W/m^2) at densities (kg/m^3) and speeds (m/s), as the kernel has it."""
-        from trajectory import eom_tables
+        from aeroshell.trajectory import eom_tables
 
         rho = np.atleast_1d(np.asarray(density, float))
         vel = np.broadcast_to(np.asarray(speed, float), rho.shape)

@@ -27,8 +27,7 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-
-from geometry import validate
+from aeroshell.geometry import validate
 
 #: Standard gravity (m/s^2), for Earth g and specific impulse (BIPM SI brochure).
 G0 = 9.80665

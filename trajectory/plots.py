@@ -32,7 +32,7 @@ def figures(result) -> dict:
     notebook's backend changes), each coloured by flight phase: ``{name: Figure}`` with the
     names of :data:`PLOTS` (``altitude_velocity``, ``deceleration``, ``heat_rate``,
     ``dynamic_pressure``)."""
-    from geometry.plotting import subplots
+    from aeroshell.geometry.plotting import subplots
 
     h = result.history
     if h is None:
@@ -59,7 +59,7 @@ def figures(result) -> dict:
 def write(result, folder) -> list[Path]:
     """Write the four PNG plots of :func:`figures` into ``folder`` (created if missing);
     returns their paths (written atomically)."""
-    from geometry.plotting import save
+    from aeroshell.geometry.plotting import save
 
     out = Path(folder)
     if out.exists() and not out.is_dir():

@@ -32,19 +32,19 @@ class FlightResult:
                 f"{end}, {rows})")
 
     def figures(self) -> dict:
-        """The flight's plots as matplotlib Figures (:func:`trajectory.plots.figures`)."""
-        from trajectory import plots
+        """The flight's plots as matplotlib Figures (:func:`aeroshell.trajectory.plots.figures`)."""
+        from aeroshell.trajectory import plots
 
         return plots.figures(self)
 
     def write(self, path):
         """Write the history as ``.parquet`` or ``.csv`` (by suffix) atomically, with the
         summary in the metadata (Parquet key ``aeroshell``; a CSV is plain, its summary in the
-        sidecar ``<name>.csv.json``, see :mod:`geometry.files`)."""
+        sidecar ``<name>.csv.json``, see :mod:`aeroshell.geometry.files`)."""
         import json
         from pathlib import Path
 
-        from geometry.files import write_frame
+        from aeroshell.geometry.files import write_frame
 
         p = Path(path)
         suffix = p.suffix.lower()
@@ -61,7 +61,7 @@ def read_flight(path) -> FlightResult:
     """Read a file written by :meth:`FlightResult.write` (history and summary)."""
     from pathlib import Path
 
-    from geometry.files import read_frame
+    from aeroshell.geometry.files import read_frame
 
     p = Path(path)
     if not p.is_file():

@@ -2,7 +2,7 @@
 
 A segment is the kernel run with one set of forces (aerodynamics, a decelerator, thrust) from
 a state until a time limit or a terminal event. :func:`run` turns the dataclasses of
-:mod:`trajectory.fly` into the kernel's arrays and returns a :class:`Segment` with the raw
+:mod:`aeroshell.trajectory.fly` into the kernel's arrays and returns a :class:`Segment` with the raw
 history array, the events that fired and the peaks.
 """
 
@@ -11,9 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from trajectory import eom
-from trajectory.planet import G0
+from aeroshell.trajectory import eom
+from aeroshell.trajectory.planet import G0
 
 EVENT_KINDS = {"altitude": eom.EV_ALT, "mach": eom.EV_MACH, "speed": eom.EV_SPEED,
                "time": eom.EV_TIME, "dynamic_pressure": eom.EV_QDYN}

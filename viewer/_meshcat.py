@@ -7,7 +7,7 @@ Quirks of meshcat 0.3.2 and how this module avoids them:
 - ``Visualizer.close()`` is broken and ``Visualizer.static_html()`` needs a running server.
   The static page is written here, in-process, from the same packed commands the live server
   receives, so no server process is needed for ``--html``; the live server is our own
-  loopback-only process (:mod:`viewer.server`), stopped by its process id.
+  loopback-only process (:mod:`aeroshell.viewer.server`), stopped by its process id.
 - ``import meshcat`` pulls in ``meshcat.servers.zmqserver`` only through ``Visualizer``; the
   ``zmq.eventloop`` deprecation warning it raises is kept out of this process (only
   ``meshcat.geometry`` and ``meshcat.commands`` are imported here).

@@ -5,8 +5,8 @@ Everything is drawn in the body frame of each vehicle (nose at the origin, ``x``
 seen from its left side (from ``-y``), so the flow comes from the left; several vehicles are
 laid out side by side along ``x``. The colours of the vehicle are the Newtonian pressure
 coefficient of each face, unlit (flat, so that the colour is the value on the colour bar).
-:func:`scene_commands` returns the commands in a :class:`SceneSummary`; :mod:`viewer.scene`
-writes them to a page.
+:func:`scene_commands` returns the commands in a :class:`SceneSummary`;
+:mod:`aeroshell.viewer.scene` writes them to a page.
 """
 
 from __future__ import annotations
@@ -16,14 +16,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-
-from geometry import validate
-from viewer import _meshcat as mc
-from viewer import colours
-from viewer import primitives as prim
-from viewer.decimate import DisplayMesh, display_mesh
-from viewer.frames import _quaternion_xyzw, bank_rotation, wind_rotation
-from viewer.views import Attitude, VehicleView
+from aeroshell.geometry import validate
+from aeroshell.viewer import _meshcat as mc
+from aeroshell.viewer import colours
+from aeroshell.viewer import primitives as prim
+from aeroshell.viewer.decimate import DisplayMesh, display_mesh
+from aeroshell.viewer.frames import _quaternion_xyzw, bank_rotation, wind_rotation
+from aeroshell.viewer.views import Attitude, VehicleView
 
 __all__ = ["DEFAULT_MAX_FACES", "VIEW_DIRECTION", "SceneSummary", "scene_commands"]
 

@@ -6,7 +6,7 @@ it, :func:`flight_playback` picks at most :data:`MAX_FRAMES` keyframes (keeping 
 last rows, every phase change and the peak deceleration) and writes the state text of each
 keyframe, and :func:`flight_scene` / :func:`write_flight_html` drive the viewer's attitude
 playback (alpha as pitch, bank as a roll about the velocity vector, see
-:func:`viewer.frames.bank_rotation`) with a heads-up display of the state (time, altitude,
+:func:`aeroshell.viewer.frames.bank_rotation`) with a heads-up display of the state (time, altitude,
 speed, Mach, dynamic pressure, deceleration, phase) that follows the animation clock.
 
 The viewer only reads: nothing here computes a trajectory.
@@ -22,8 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-
-from geometry import validate
+from aeroshell.geometry import validate
 
 __all__ = [
     "COLUMNS",
@@ -92,7 +91,7 @@ def check_history(frame, *, source: str = "trajectory"):
     Every column of :data:`COLUMNS` must be present (the first missing one is named); the frame
     needs at least two rows; ``t`` must not decrease (of the rows at one time, an event's
     before and after, the last is kept); the shown columns (:data:`SHOWN`) must be finite;
-    ``alpha_deg`` must lie in the viewer's range (``viewer.views.check_alpha``).
+    ``alpha_deg`` must lie in the viewer's range (``aeroshell.viewer.views.check_alpha``).
     """
     import pandas as pd
 
@@ -128,7 +127,7 @@ def check_history(frame, *, source: str = "trajectory"):
         out = out.loc[keep].reset_index(drop=True)
         if len(out) < 2:
             raise ValueError(f"{source}: the history must span at least 2 distinct times")
-    from viewer.views import check_alpha
+    from aeroshell.viewer.views import check_alpha
 
     a = out["alpha_deg"].to_numpy()
     k = int(np.argmax(np.abs(a)))
@@ -235,8 +234,8 @@ class FlightPlayback:
     duration: float = DEFAULT_DURATION
 
     def attitude(self):
-        """The :class:`viewer.views.Attitude` of the keyframes."""
-        from viewer.views import Attitude
+        """The :class:`aeroshell.viewer.views.Attitude` of the keyframes."""
+        from aeroshell.viewer.views import Attitude
 
         return Attitude(time=self.time, alpha_deg=self.alpha_deg, bank_deg=self.bank_deg,
                         duration=self.duration)
@@ -319,11 +318,11 @@ _HUD_JS = """(function () {
 def flight_scene(views, playback: FlightPlayback, **kwargs):
     """Scene commands of ``views`` with every vehicle flying ``playback``, and the HUD.
 
-    Keyword arguments go to :func:`viewer.drawing.scene_commands`. Returns its
-    :class:`~viewer.drawing.SceneSummary` with the HUD appended to ``overlay_html`` and the
-    playback's one-line summary to ``messages``.
+    Keyword arguments go to :func:`aeroshell.viewer.drawing.scene_commands`. Returns its
+    :class:`~aeroshell.viewer.drawing.SceneSummary` with the HUD appended to ``overlay_html`` and
+    the playback's one-line summary to ``messages``.
     """
-    from viewer.drawing import scene_commands
+    from aeroshell.viewer.drawing import scene_commands
 
     views = list(views)
     att = playback.attitude()
@@ -335,7 +334,7 @@ def flight_scene(views, playback: FlightPlayback, **kwargs):
 def write_flight_html(views, path: str | os.PathLike, playback: FlightPlayback, *,
                       title: str = "aeroshell", **kwargs):
     """One self-contained page of ``views`` flying ``playback`` (written atomically)."""
-    from viewer import scene
+    from aeroshell.viewer import scene
 
     summary = flight_scene(views, playback, **kwargs)
     scene.write_page(summary, path, title=title)

@@ -1,12 +1,12 @@
 """Drawing primitives of the viewer scenes: tubes, arrows, balls and camera-facing labels,
-as meshcat commands (see :mod:`viewer._meshcat`). Lengths in metres, colours RGB in [0, 1]."""
+as meshcat commands (see :mod:`aeroshell.viewer._meshcat`). Lengths in metres, colours RGB in [0,
+1]."""
 
 from __future__ import annotations
 
 import numpy as np
-
-from viewer import _meshcat as mc
-from viewer import colours
+from aeroshell.viewer import _meshcat as mc
+from aeroshell.viewer import colours
 
 VIEW_DIRECTION = np.array([-0.38, -1.0, -0.1]) / np.linalg.norm([-0.38, -1.0, -0.1])
 """Unit vector from the camera towards the scene (labels face against it)."""

@@ -5,11 +5,12 @@ flight condition with its aerodynamics and, optionally, a CG trim line). The sam
 to a self-contained HTML page (:func:`write_html`) or to a live loopback server
 (:func:`serve`).
 
-A scene is built in three modules below this one: :mod:`viewer.views` (the data:
+A scene is built in three modules below this one: :mod:`aeroshell.viewer.views` (the data:
 :class:`VehicleView`, :class:`TrimLine`, :class:`Attitude`, and :func:`vehicle_view`),
-:mod:`viewer.frames` (wind and bank rotations) and :mod:`viewer.drawing` (the meshcat
-commands, :func:`scene_commands`). This module turns meshes or views into a scene and
-writes its page; it re-exports the names of those three, so ``viewer.scene.X`` keeps working.
+:mod:`aeroshell.viewer.frames` (wind and bank rotations) and :mod:`aeroshell.viewer.drawing` (the
+meshcat commands, :func:`scene_commands`). This module turns meshes or views into a scene and
+writes its page; it re-exports the names of those three, so ``aeroshell.viewer.scene.X`` keeps
+working.
 
 The viewer only reads meshes, aerodynamic results and trim lines; nothing imports it.
 """
@@ -20,13 +21,12 @@ import os
 from collections.abc import Sequence
 
 import numpy as np
-
-from viewer import _meshcat as mc
+from aeroshell.viewer import _meshcat as mc
 
 # Re-exported: the public names of the scene's parts, importable from here as before.
-from viewer.drawing import DEFAULT_MAX_FACES, VIEW_DIRECTION, SceneSummary, scene_commands
-from viewer.frames import bank_rotation, wind_rotation
-from viewer.views import (
+from aeroshell.viewer.drawing import DEFAULT_MAX_FACES, VIEW_DIRECTION, SceneSummary, scene_commands
+from aeroshell.viewer.frames import bank_rotation, wind_rotation
+from aeroshell.viewer.views import (
     ALPHA_RANGE_DEG,
     Attitude,
     TrimLine,
@@ -99,7 +99,7 @@ def write_html(views_or_meshes, path: str | os.PathLike,
 
     Examples
     --------
-    >>> from viewer.scene import write_html                       # doctest: +SKIP
+    >>> from aeroshell.viewer.scene import write_html                       # doctest: +SKIP
     >>> summary = write_html([cone, sled], "demo_out/vehicles.html", alpha_deg=[-19.3, 35.0],
     ...                      labels=["10 m sphere-cone", "10 x 30 m ellipsled"])
     >>> print("\n".join(summary.messages))
@@ -112,7 +112,7 @@ def write_html(views_or_meshes, path: str | os.PathLike,
 def write_page(summary: SceneSummary, path: str | os.PathLike, *, title: str = "aeroshell"
                ) -> None:
     """Write the scene of ``summary`` as one self-contained HTML page, atomically."""
-    from geometry.files import atomic_path
+    from aeroshell.geometry.files import atomic_path
 
     html = mc.static_page(summary.commands, title=title, overlay_html=summary.overlay_html)
     with atomic_path(path) as tmp:

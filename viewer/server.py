@@ -1,7 +1,7 @@
 """Live mode: a meshcat server on loopback, run as a child process we own and stop.
 
-``python -m viewer.server`` is the server process (meshcat's ZMQ-to-websocket bridge, bound to
-127.0.0.1 only). :class:`LiveServer` starts it, sends it a scene and stops it:
+``python -m aeroshell.viewer.server`` is the server process (meshcat's ZMQ-to-websocket bridge,
+bound to 127.0.0.1 only). :class:`LiveServer` starts it, sends it a scene and stops it:
 
 >>> with LiveServer(port=7000) as live:                     # doctest: +SKIP
 ...     live.send(summary.commands)
@@ -31,8 +31,8 @@ process only:
   are ignored (meshcat would answer them on the command socket).
 
 The web page stays readable by any local process (it is a loopback page, read-only); the
-overlay text aeroshell puts in it is escaped where it is built (:mod:`viewer.drawing`,
-:mod:`viewer.flight`).
+overlay text aeroshell puts in it is escaped where it is built (:mod:`aeroshell.viewer.drawing`,
+:mod:`aeroshell.viewer.flight`).
 """
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ import sys
 import tempfile
 import time
 
-from geometry import validate
+from aeroshell.geometry import validate
 
 __all__ = ["LiveServer", "PortInUseError", "DEFAULT_PORT", "LOOPBACK"]
 
@@ -97,7 +97,7 @@ class LiveServer:
         self.socket_dir = tempfile.mkdtemp(prefix="aeroshell-viewer-")
         self._socket = None
         self.process = subprocess.Popen(
-            [sys.executable, "-u", "-m", "viewer.server", "--port", str(self.requested_port),
+            [sys.executable, "-u", "-m", "aeroshell.viewer.server", "--port", str(self.requested_port),
              "--attempts", str(attempts), "--parent", str(os.getpid()),
              "--socket-dir", self.socket_dir],
             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, stdin=subprocess.PIPE,
@@ -175,8 +175,8 @@ class LiveServer:
         self._socket = sock
 
     def send(self, commands) -> None:
-        """Send lowered meshcat commands (see :mod:`viewer._meshcat`) to the scene."""
-        from viewer import _meshcat as mc
+        """Send lowered meshcat commands (see :mod:`aeroshell.viewer._meshcat`) to the scene."""
+        from aeroshell.viewer import _meshcat as mc
 
         for cmd in commands:
             self._request(cmd["type"], cmd["path"], mc.pack(cmd))
@@ -185,7 +185,7 @@ class LiveServer:
         """HTML shown over the live page (condition, coefficients, Cp range).
 
         ``html`` is put in the page as it is: any text in it must already be escaped (the
-        overlays of :mod:`viewer.drawing` and :mod:`viewer.flight` are).
+        overlays of :mod:`aeroshell.viewer.drawing` and :mod:`aeroshell.viewer.flight` are).
         """
         self._request(OVERLAY_COMMAND, "", html.encode("utf-8"))
 

@@ -2,9 +2,10 @@
 
 A :class:`VehicleView` is a mesh at one flight condition with its Newtonian pressure
 coefficients, force and moment coefficients and, optionally, a CG trim line
-(:class:`TrimLine`); :func:`vehicle_view` computes one from a mesh with :mod:`aero.panel` and
-:mod:`aero.trim`. An :class:`Attitude` is the angle-of-attack and bank history that a scene
-plays back. Drawing them is :mod:`viewer.drawing`; pages are :mod:`viewer.scene`.
+(:class:`TrimLine`); :func:`vehicle_view` computes one from a mesh with :mod:`aeroshell.aero.panel`
+and :mod:`aeroshell.aero.trim`. An :class:`Attitude` is the angle-of-attack and bank history that a
+scene plays back. Drawing them is :mod:`aeroshell.viewer.drawing`; pages are
+:mod:`aeroshell.viewer.scene`.
 """
 
 from __future__ import annotations
@@ -14,8 +15,7 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-
-from geometry import validate
+from aeroshell.geometry import validate
 
 __all__ = [
     "ALPHA_RANGE_DEG",
@@ -81,7 +81,8 @@ class VehicleView:
     cp : (n_faces,) float array
         Pressure coefficient of each face.
     coefficients : dict
-        ``CA, CY, CN, CD, CL, Cl, Cm, Cn, LD`` at the condition (``aero.panel.coefficients``).
+        ``CA, CY, CN, CD, CL, Cl, Cm, Cn, LD`` at the condition
+        (``aeroshell.aero.panel.coefficients``).
     alpha_deg, beta_deg, mach : float
         The flight condition (deg, deg, -).
     reference_length : float
@@ -211,17 +212,17 @@ def vehicle_view(mesh, alpha_deg: float, beta_deg: float = 0.0, mach: float = ma
     mach : float
         Freestream Mach number (``inf`` for the Newtonian limit).
     model : str
-        Aerodynamic model passed to :mod:`aero.panel`.
+        Aerodynamic model passed to :mod:`aeroshell.aero.panel`.
     label : str, optional
         Name shown above the vehicle (default: the mesh's ``metadata["name"]`` or "vehicle").
     trim : TrimLine, "auto" or None
         ``"auto"`` computes the CG trim line for ``alpha_deg`` (trim at this α); None draws none.
     cg : (x, z) or (x, y, z), optional
         CG marker position (m).
-    gas : aero.flow.Gas, optional
+    gas : aeroshell.aero.flow.Gas, optional
         Gas model (default: the aero package's default).
     """
-    from aero import panel
+    from aeroshell.aero import panel
 
     alpha_deg = check_alpha(alpha_deg)
     beta_deg = validate.in_range("beta_deg", beta_deg, -90.0, 90.0, "deg")
@@ -289,11 +290,11 @@ def with_surface_values(view: VehicleView, values, label: str) -> VehicleView:
 def check_alpha(alpha_deg: float, name: str = "alpha_deg") -> float:
     """Validate an angle of attack (deg) against what the aerodynamic model supports.
 
-    The panel solver (:mod:`aero.panel`) accepts ``-pi <= alpha <= pi``.
+    The panel solver (:mod:`aeroshell.aero.panel`) accepts ``-pi <= alpha <= pi``.
     """
     lo, hi = ALPHA_RANGE_DEG
     try:
-        from aero import panel
+        from aeroshell.aero import panel
 
         lo, hi = getattr(panel, "ALPHA_RANGE_DEG", (lo, hi))
     except ImportError:  # pragma: no cover
@@ -302,18 +303,19 @@ def check_alpha(alpha_deg: float, name: str = "alpha_deg") -> float:
 
 
 def _check_mach(mach: float) -> float:
-    from aero import flow
+    from aeroshell.aero import flow
 
     return flow.check_mach(mach, "mach", warn=False)
 
 
 def trim_line(view: VehicleView, *, gas=None, n_points: int = 101) -> TrimLine:
-    """The CG trim line of ``view`` at its angle of attack, from :func:`aero.trim_line.trim_line`.
+    """The CG trim line of ``view`` at its angle of attack, from
+    :func:`aeroshell.aero.trim_line.trim_line`.
 
     The line is the line of action of the resultant (every CG on it gives Cm = 0), clipped
     to the inside of the vehicle, with Cm_alpha (1/rad) at each point.
     """
-    from aero import trim_line as aero_trim_line
+    from aeroshell.aero import trim_line as aero_trim_line
 
     kw = {"model": view.model}
     if gas is not None:
@@ -325,7 +327,7 @@ def trim_line(view: VehicleView, *, gas=None, n_points: int = 101) -> TrimLine:
 
 def from_trim(line) -> TrimLine:
     """A :class:`TrimLine` from any object with ``points``, ``cm_alpha``, ``stable`` and
-    ``alpha_deg`` (or ``alpha`` in rad), e.g. :class:`aero.trim.TrimLine`."""
+    ``alpha_deg`` (or ``alpha`` in rad), e.g. :class:`aeroshell.aero.trim.TrimLine`."""
     alpha_deg = getattr(line, "alpha_deg", None)
     if alpha_deg is None:
         alpha_deg = math.degrees(float(line.alpha))

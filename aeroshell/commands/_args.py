@@ -15,7 +15,7 @@ import math
 import os
 import sys
 
-from geometry import validate
+from aeroshell.geometry import validate
 
 #: Most values one list or range option may expand to.
 MAX_VALUES = 100_000
@@ -28,7 +28,7 @@ DEFAULT_MAX_WORK = 300_000_000
 REF_AREA_RANGE = (1e-6, 1e9)
 REF_LENGTH_RANGE = (1e-3, 1e4)
 POSITION_MAX = 1e4
-#: Physical ranges of a flight condition (those of ``aero.heating.check_condition``).
+#: Physical ranges of a flight condition (those of ``aeroshell.aero.heating.check_condition``).
 DENSITY_MAX = 100.0  # kg/m^3
 VELOCITY_MAX = 20000.0  # m/s
 
@@ -195,7 +195,7 @@ def _default(o: object):
 def alpha_deg_or_trim(text: str | None, vehicle, missing: str = "give --alpha (deg)") -> float:
     """The angle of attack (deg) from ``--alpha`` or, without it, a built-in vehicle's design
     trim angle; ``ValueError(missing)`` when there is neither. Valid range [-180, 180] deg."""
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     if text is None:
         if vehicle is None or vehicle.alpha_trim_deg is None:
@@ -236,7 +236,7 @@ def check_mesh_size(mesh_text: str, edge: float | None, name: str = "--max-edge"
                              "is a mesh file")
         return None
     from aeroshell import cases
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     vehicles = cases.load("baseline").vehicles
     if mesh_text in vehicles:
@@ -257,8 +257,8 @@ def resolve_mesh(text: str, max_edge: float | None = None):
     Parameters
     ----------
     text
-        A mesh file (STL, OBJ, PLY, GLB, OFF; loaded with :func:`geometry.mesh.load`) or the
-        name of a vehicle of the built-in ``baseline`` case (e.g. ``sphere_cone_10m``,
+        A mesh file (STL, OBJ, PLY, GLB, OFF; loaded with :func:`aeroshell.geometry.mesh.load`) or
+        the name of a vehicle of the built-in ``baseline`` case (e.g. ``sphere_cone_10m``,
         ``ellipsled_10x30``), built with its region tags and reference values. An existing
         file wins over a name.
     max_edge
@@ -278,7 +278,7 @@ def resolve_mesh(text: str, max_edge: float | None = None):
     from pathlib import Path
 
     from aeroshell import cases
-    from geometry import exchange, shapes, validate
+    from aeroshell.geometry import exchange, shapes, validate
 
     p = Path(path_text(text, "MESH"))
     if p.exists():
@@ -317,7 +317,7 @@ def no_negative_zero(text: str) -> str:
 def sidecar_note(path) -> str:
     """`` (metadata in NAME.csv.json)`` for a CSV output, ``""`` otherwise: what a command
     adds to its "wrote ..." line so that the user keeps the two files together."""
-    from geometry.files import has_sidecar, sidecar_of
+    from aeroshell.geometry.files import has_sidecar, sidecar_of
 
     return f" (metadata in {sidecar_of(str(path)).name})" if has_sidecar(str(path)) else ""
 

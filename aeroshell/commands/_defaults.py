@@ -11,19 +11,21 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
-#: ``aero.flow.MODELS``
+#: ``aeroshell.aero.flow.MODELS``
 MODELS = ("newtonian", "modified-newtonian", "tangent-wedge", "tangent-cone", "newtonian-pm")
-#: ``aero.flow.Gas().gamma`` and ``.name``
+#: ``aeroshell.aero.flow.Gas().gamma`` and ``.name``
 GAS_GAMMA = 1.29
 GAS_NAME = "mars-co2"
-#: ``geometry.shapes.PATHFINDER_BACKSHELL_HALF_ANGLE_DEG``, ``PATHFINDER_BACKSHELL_TOP_RATIO``
+#: ``aeroshell.geometry.shapes.PATHFINDER_BACKSHELL_HALF_ANGLE_DEG``,
+#: ``PATHFINDER_BACKSHELL_TOP_RATIO``
 PATHFINDER_BACKSHELL_HALF_ANGLE_DEG = 46.63
 PATHFINDER_BACKSHELL_TOP_RATIO = 0.275
-#: ``geometry.shapes.IAD_ATTACH_ANGLE_DEG``, ``IAD_RIM_ANGLE_DEG``, ``IAD_TORUS_MINOR_RATIO``
+#: ``aeroshell.geometry.shapes.IAD_ATTACH_ANGLE_DEG``, ``IAD_RIM_ANGLE_DEG``,
+#: ``IAD_TORUS_MINOR_RATIO``
 IAD_ATTACH_ANGLE_DEG = 60.0
 IAD_RIM_ANGLE_DEG = 75.0
 IAD_TORUS_MINOR_RATIO = 0.04
-#: ``viewer.scene.DEFAULT_MAX_FACES``, ``viewer.server.DEFAULT_PORT``
+#: ``aeroshell.viewer.scene.DEFAULT_MAX_FACES``, ``aeroshell.viewer.server.DEFAULT_PORT``
 VIEWER_MAX_FACES = 40_000
 VIEWER_PORT = 7000
 

@@ -27,8 +27,8 @@ The promise, for every option that names an output:
    rename fails — the targets already replaced are restored. An exception or Ctrl-C inside the
    block removes every temporary file: no partial output, no lost file.
    A ``.csv`` output travels with its metadata sidecar (``pf.csv`` -> ``pf.csv.json``,
-   :func:`geometry.files.sidecar_of`): a sidecar written beside the temporary CSV is renamed
-   with it (both committed or neither), and a CSV written without one removes the target's
+   :func:`aeroshell.geometry.files.sidecar_of`): a sidecar written beside the temporary CSV is
+   renamed with it (both committed or neither), and a CSV written without one removes the target's
    old sidecar, which described another file. The sidecar counts as an output in step 1 (it
    must not be an input, nor a folder).
 4. **Every OSError** inside the block (a full disk, a permission) becomes one line naming the
@@ -53,7 +53,7 @@ from collections.abc import Iterable, Iterator
 from pathlib import Path
 
 from aeroshell.commands import _interrupt
-from geometry.files import has_sidecar, sidecar_of
+from aeroshell.geometry.files import has_sidecar, sidecar_of
 
 #: argparse destinations that name an output file, and the option the user typed.
 FILE_OUTPUTS = {"output": "--output", "csv": "--csv", "plot": "--plot", "html": "--html"}
@@ -277,7 +277,7 @@ class Outputs:
                     shutil.rmtree(tmp)
                 elif tmp.exists():
                     tmp.unlink()
-        # sibling temporaries of libraries that write through geometry.files.atomic_path
+        # sibling temporaries of libraries that write through aeroshell.geometry.files.atomic_path
         for p in self.files.values():
             with contextlib.suppress(OSError):
                 for pattern in (f".{p.name}{_TAG}*", f"..{p.name}{_TAG}*"):

@@ -15,9 +15,10 @@ Flags
                     a negative first value needs the ``=`` form: ``--alpha=-30:60:1``.
 ``--beta``          sideslip angles, deg (same forms). Default 0.
 ``--mach``          Mach numbers, ``inf`` allowed (``5,10,inf``). Default ``inf``.
-``--gamma``         ratio of specific heats (default 1.29, cold CO2; see :mod:`aero.flow`).
-``--model``         newtonian | modified-newtonian | tangent-wedge | tangent-cone |
-                    newtonian-pm (see :mod:`aero.panel`).
+``--gamma``         ratio of specific heats (default 1.29, cold CO2; see
+:mod:`aeroshell.aero.flow`). ``--model``         newtonian | modified-newtonian | tangent-wedge |
+tangent-cone |
+                    newtonian-pm (see :mod:`aeroshell.aero.panel`).
 ``--shadow``        occlusion | backface.  ``--base``  zero | vacuum | one-over-m2.
 ``--moment-ref``    moment reference point x,y,z (m); default the mesh's (the nose).
 ``--ref-area``      reference area (m^2); ``--ref-length`` reference length (m).
@@ -76,7 +77,7 @@ def add_parser(subparsers) -> None:
 
 def run(args) -> int:
     from aeroshell.commands._outputs import plan_outputs
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     # every option is checked before any mesh is loaded or built
     alpha = _args.floats(args.alpha, "--alpha")
@@ -89,7 +90,7 @@ def run(args) -> int:
     validate.in_range("--gamma", args.gamma, 1.0, 5.0 / 3.0, low_open=True)
     if not str(args.gas_name).strip() or len(str(args.gas_name)) > 200:
         raise ValueError(f"--gas-name must be a non-empty label, got {args.gas_name!r}")
-    from aero import flow, panel, table
+    from aeroshell.aero import flow, panel, table
 
     validate.choice("--model", args.model, flow.MODELS)
     validate.choice("--shadow", args.shadow, panel.SHADOWS)

@@ -3,7 +3,7 @@
 ``aeroshell areas MESH --alpha=-19.3 [--beta 0] [--json]``
 
 *Wetted* is the area the freestream impacts (windward faces, ``n . v < 0``, not screened by
-another part of the body; see :mod:`aero.areas`); ``backshell_area`` is ``total - wetted``
+another part of the body; see :mod:`aeroshell.aero.areas`); ``backshell_area`` is ``total - wetted``
 (the paper's non-wetted, effective backshell area of Eq. 5). ``MESH`` is a mesh file or a
 built-in vehicle name; without ``--alpha`` a built-in vehicle's design trim angle is used.
 JSON keys: ``wetted_area``, ``total_area``, ``backshell_area``, ``geometric_backshell_area``,
@@ -36,7 +36,7 @@ def add_parser(subparsers) -> None:
 
 
 def run(args) -> int:
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     if args.alpha is not None:
         validate.in_range("--alpha", _args.one_float(args.alpha, "--alpha", "deg"),
@@ -47,7 +47,7 @@ def run(args) -> int:
     validate.choice("--shadow", args.shadow, ("occlusion", "backface"))
     edge = _args.max_edge(args.max_edge)
     _args.check_mesh_size(args.mesh, edge)
-    from aero import areas
+    from aeroshell.aero import areas
 
     body, vehicle = _args.resolve_mesh(args.mesh, edge)
     alpha_deg = _args.alpha_deg_or_trim(args.alpha, vehicle)

@@ -30,7 +30,7 @@ DEFAULT_BRACKETS = {
 
 
 def _families():
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     return {
         "ellipsled": shapes.Ellipsled,
@@ -96,19 +96,19 @@ def _apply_sets(shape, sets: list[str]):
 
 def run(args) -> int:
     from aeroshell.commands._outputs import plan_outputs
-    from geometry import exchange, shapes, validate
+    from aeroshell.geometry import exchange, shapes, validate
 
     validate.in_range("--alpha", args.alpha, -180.0, 180.0, "deg")
     validate.in_range("--target-ld", args.target_ld, -5.0, 5.0)
     validate.integer("--samples", args.samples, 2, 200)
     mach = float(_args.mach_numbers(str(args.mach), "--mach", one=True)[0])
-    from aero import flow
+    from aeroshell.aero import flow
 
     validate.choice("--model", args.model, flow.MODELS)
     edge = _args.max_edge(args.max_edge)
     outputs = plan_outputs(args, suffixes={"--output": tuple(exchange.EXPORT_FORMATS)})
     base = _apply_sets(base_shape(args.family), args.set)
-    from aero import calibrate as cal
+    from aeroshell.aero import calibrate as cal
 
     try:
         cal._check_parameter(base, args.parameter)

@@ -61,7 +61,7 @@ def _run(args: argparse.Namespace, out: Path, stage: Path) -> None:
 
     from aeroshell import pipeline
     from aeroshell.commands.mesh import format_summary
-    from geometry import properties
+    from aeroshell.geometry import properties
 
     res = pipeline.DemoResult()
     say = (lambda *a, **k: None) if args.quiet else (lambda *a, **k: tqdm.write(*a, **k))
@@ -167,7 +167,7 @@ def _run(args: argparse.Namespace, out: Path, stage: Path) -> None:
 
 
 def _write_summary(path: Path, res: pipeline.DemoResult, rows) -> None:
-    from geometry.files import atomic_path
+    from aeroshell.geometry.files import atomic_path
 
     data = {
         "meshes": res.meshes,

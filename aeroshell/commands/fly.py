@@ -53,7 +53,7 @@ def run(args) -> int:
 
     from aeroshell.commands import _args
     from aeroshell.commands._outputs import plan_outputs
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     # every option is checked, and the outputs planned, before the flight
     case = _args.path_text(args.case, "CASE")
@@ -67,8 +67,8 @@ def run(args) -> int:
                            suffixes={"--output": (".parquet", ".csv")})
     if args.check:
         return check_only(case, checked)
-    from sizing import flight_sizing
-    from trajectory import flight_case, fly, plots, result
+    from aeroshell.sizing import flight_sizing
+    from aeroshell.trajectory import flight_case, fly, plots, result
 
     # a case with a [sizing] table flies as it is sized: each mass leaves when it is jettisoned
     cfg = flight_sizing.sized_flight(case) or flight_case.load(case)
@@ -93,7 +93,7 @@ def check_only(case: str, checked) -> int:
     the commands would (its vehicles' shapes, its flight, its sizing problem), fly nothing and
     write nothing. Exit status 0 and one line, or a one-line error (exit 2)."""
     from aeroshell import cases
-    from sizing import flight_sizing
+    from aeroshell.sizing import flight_sizing
 
     parts = []
     if checked.data.get("vehicles"):

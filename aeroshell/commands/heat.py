@@ -31,7 +31,7 @@ from __future__ import annotations
 import argparse
 import math
 
-#: The edge-state models of aero.heating (kept here so that --help does not import numba).
+#: The edge-state models of aeroshell.aero.heating (kept here so that --help does not import numba).
 EDGE_MODELS = ("newtonian", "sonic-corner")
 REGIMES = ("laminar", "turbulent", "auto")
 #: ``--json`` names of the quantities that have a unit: SI, the unit in the name (the text
@@ -43,11 +43,12 @@ JSON_NAMES = {"stagnation_heat_flux": "stagnation_heat_flux_W_m2",
               "stagnation_point": "stagnation_point_m", "nose_radius": "nose_radius_m"}
 
 #: Physical ranges of the heating condition and model options, checked before any work.
-#: Densities: six decades below the continuum limit (aero.heating.RHO_CONTINUUM, 1e-6 kg/m^3,
+#: Densities: six decades below the continuum limit (aeroshell.aero.heating.RHO_CONTINUUM, 1e-6
+#: kg/m^3,
 #: where a note already says the relations overpredict) up to the flight-condition maximum;
 #: below that the products of the boundary-layer relations underflow (1e-300 gave NaN).
 HEAT_DENSITY_RANGE = (1e-12, 100.0)  # kg/m^3
-#: Speeds: 1 m/s (the models' hypersonic range starts at aero.heating.V_MIN_VALID, a note
+#: Speeds: 1 m/s (the models' hypersonic range starts at aeroshell.aero.heating.V_MIN_VALID, a note
 #: below it) up to the flight-condition maximum; 1e-300 m/s divided by zero.
 HEAT_VELOCITY_RANGE = (1.0, 20000.0)  # m/s
 #: Effective nose radius: a 1 mm leading edge to a 1 km body (Sutton-Graves goes as
@@ -57,7 +58,8 @@ NOSE_RADIUS_RANGE = (1e-3, 1e3)  # m
 #: and 1000 (the default 200); one decade either side is accepted.
 RE_THETA_RANGE = (10.0, 1e4)
 #: Largest heat flux reported as a result (W/m^2), 1 MW/cm^2: over 800 times the peak heat-rate
-#: limit the sizing holds designs to (sizing.constraints.PEAK_HEAT_RATE_LIMIT, 1200 W/cm^2).
+#: limit the sizing holds designs to (aeroshell.sizing.constraints.PEAK_HEAT_RATE_LIMIT, 1200
+#: W/cm^2).
 #: Above it the condition is outside what the relations describe and the result is an error,
 #: not a number.
 HEAT_FLUX_MAX = 1e10
@@ -118,10 +120,10 @@ def _range(text: str, name: str, low: float, high: float, unit: str) -> tuple[fl
 
 
 def options_from(args):
-    """:class:`aero.heating.HeatingOptions` from the parsed flags (validated)."""
-    from aero.flow import Gas
-    from aero.heating import HeatingOptions
-    from geometry import validate
+    """:class:`aeroshell.aero.heating.HeatingOptions` from the parsed flags (validated)."""
+    from aeroshell.aero.flow import Gas
+    from aeroshell.aero.heating import HeatingOptions
+    from aeroshell.geometry import validate
 
     validate.choice("--regime", args.regime, REGIMES)
     validate.choice("--edge", args.edge, EDGE_MODELS)
@@ -143,7 +145,7 @@ def options_from(args):
 def heat_condition(density, velocity) -> None:
     """``--density`` (kg/m^3) and ``--velocity`` (m/s), when given, within the physical ranges
     of the heating relations (:data:`HEAT_DENSITY_RANGE`, :data:`HEAT_VELOCITY_RANGE`)."""
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     if density is not None:
         validate.in_range("--density", density, *HEAT_DENSITY_RANGE, "kg/m^3")
@@ -175,12 +177,12 @@ def check_result(out: dict, options: str = "--density, --velocity and --nose-rad
 
 def checked_heating(mesh, rho: float, v: float, alpha_deg: float, beta_deg: float, opt,
                     options: str = "--density, --velocity and --nose-radius"):
-    """``aero.heating.surface_heating`` and its summary, checked by :func:`check_result`; the
-    model's warnings are shown only for a result that passes (one line for one that does not).
+    """``aeroshell.aero.heating.surface_heating`` and its summary, checked by :func:`check_result`;
+    the model's warnings are shown only for a result that passes (one line for one that does not).
     Returns ``(result, summary)``."""
     import warnings
 
-    from aero import heating
+    from aeroshell.aero import heating
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -200,7 +202,7 @@ def _num(v) -> str:
 def run(args: argparse.Namespace) -> int:
     from aeroshell.commands import _args
     from aeroshell.commands._outputs import plan_outputs
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     # every option is checked, and the database file planned, before any mesh is built
     opt = options_from(args)
@@ -227,7 +229,7 @@ def run(args: argparse.Namespace) -> int:
     _args.check_mesh_size(mesh_text, edge)
     if args.database is not None:
         return _database(args, opt, alphas, rho_rng, v_rng, edge, outputs)
-    from aero import heating
+    from aeroshell.aero import heating
 
     rho, v, _ = heating.check_condition(args.density, args.velocity, opt)
     mesh, vehicle = _args.resolve_mesh(mesh_text, edge)
@@ -253,7 +255,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _database(args, opt, alphas, rho_rng, v_rng, edge, outputs) -> int:
-    from aero import heating_table
+    from aeroshell.aero import heating_table
     from aeroshell.commands import _args
 
     rho, vel = heating_table.default_grid(rho_rng, v_rng)

@@ -119,7 +119,7 @@ def _named(kind: str, make):
 
 def _check_numbers(args: argparse.Namespace) -> None:
     """Every numeric option finite (also the ones this kind does not use)."""
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     for dest, value in vars(args).items():
         if isinstance(value, float):
@@ -128,7 +128,7 @@ def _check_numbers(args: argparse.Namespace) -> None:
 
 def shape_from_args(args: argparse.Namespace):
     """The shape dataclass that the arguments describe (validated)."""
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     _check_numbers(args)
     if args.kind == "sphere-cone":
@@ -166,7 +166,7 @@ def shape_from_args(args: argparse.Namespace):
 
 
 def _scale(value: float) -> float:
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     return validate.in_range("--scale", value, 1e-6, 1e6)
 
@@ -174,7 +174,7 @@ def _scale(value: float) -> float:
 def run(args: argparse.Namespace) -> int:
     from aeroshell.commands import _args
     from aeroshell.commands._outputs import plan_outputs
-    from geometry import exchange, properties, shapes, validate
+    from aeroshell.geometry import exchange, properties, shapes, validate
 
     scale = _scale(args.scale)
     edge = _args.max_edge(args.max_edge)
@@ -226,7 +226,7 @@ def run_case(args: argparse.Namespace) -> int:
     from aeroshell import cases
     from aeroshell.commands import _args
     from aeroshell.commands._outputs import plan_outputs
-    from geometry import exchange, properties, shapes
+    from aeroshell.geometry import exchange, properties, shapes
 
     outputs = plan_outputs(args, inputs=[_args.path_text(args.name, "NAME")])
     case = cases.load(args.name)

@@ -1,6 +1,6 @@
 """``aeroshell report DIR``: a study folder's results as CSV, one PNG per result against the
 first numeric factor, and a self-contained ``report.html`` with the paper's numbers beside
-aeroshell's where it has them (see :mod:`studies.report`)."""
+aeroshell's where it has them (see :mod:`aeroshell.studies.report`)."""
 
 from __future__ import annotations
 
@@ -33,8 +33,8 @@ def run(args) -> int:
 
     # the folder is written into: writable, space left (one line before anything is read)
     _check_folder_writable("DIR", folder, folder)
-    from studies import report
-    from studies.store import FILENAME
+    from aeroshell.studies import report
+    from aeroshell.studies.store import FILENAME
 
     # everything is read and rendered first (a damaged store is one StoreError line naming
     # the file), then every file is written to a temporary and all are renamed together:

@@ -44,7 +44,7 @@ def add_parser(subparsers) -> None:
     p.set_defaults(run=run)
 
 
-#: Valid ranges of the GA options (those of :class:`sizing.optimise.GAOptions`).
+#: Valid ranges of the GA options (those of :class:`aeroshell.sizing.optimise.GAOptions`).
 GA_RANGES = {"--generations": (1, 100_000), "--population": (4, 100_000),
              "--seed": (0, 2**32 - 1), "--workers": (1, 1024)}
 
@@ -55,7 +55,7 @@ def run(args) -> int:
 
     from aeroshell.commands import _args
     from aeroshell.commands._outputs import plan_outputs
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     # every option is checked, and the output folder planned, before the case is loaded
     case = _args.path_text(args.case, "CASE")
@@ -74,9 +74,9 @@ def run(args) -> int:
 
         return check_only(case, checked)
 
-    from sizing import flight_sizing as fs
-    from sizing import optimise as op
-    from trajectory import result as tres
+    from aeroshell.sizing import flight_sizing as fs
+    from aeroshell.sizing import optimise as op
+    from aeroshell.trajectory import result as tres
 
     problem = fs.load(case)
     ga = dict(problem.ga)
@@ -136,7 +136,7 @@ def _check_named_inputs(folder: Path | None, named) -> None:
 
 
 def _write(d: Path, res, fold: bool) -> None:
-    from geometry.files import atomic_path
+    from aeroshell.geometry.files import atomic_path
 
     d.mkdir(exist_ok=True)
     if res.flight.history is not None:
@@ -182,7 +182,7 @@ def _convergence_note(history) -> list[str]:
 def _format(doc: dict, res, fold: bool) -> str:
     import textwrap
 
-    from sizing import constraints
+    from aeroshell.sizing import constraints
 
     p = res.problem
     lines = [f"size {doc['case']}: " + ("feasible" if doc["feasible"] else

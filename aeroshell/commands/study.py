@@ -22,7 +22,7 @@ import sys
 
 
 def _epilog() -> str:
-    from studies import study
+    from aeroshell.studies import study
 
     return "built-in studies: " + ", ".join(study.names())
 
@@ -80,7 +80,7 @@ def run(args) -> int:
 
     from aeroshell.commands import _args
     from aeroshell.commands._outputs import plan_outputs
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     # every option is checked, and the study folder planned, before anything starts
     name = _args.path_text(args.study, "STUDY")
@@ -91,9 +91,9 @@ def run(args) -> int:
     inputs = [name] if name.lower().endswith(".toml") else []
     plan_outputs(args, inputs=inputs)  # --output: a folder (or one that can be made)
 
-    from sizing import executors
-    from studies import evaluators, study
-    from studies import run as srun
+    from aeroshell.sizing import executors
+    from aeroshell.studies import evaluators, study
+    from aeroshell.studies import run as srun
 
     kind = (args.executor if args.executor is not None
             else "dask" if scheduler is not None else "joblib")
@@ -142,10 +142,10 @@ def run(args) -> int:
 
 
 def _headlines(folder) -> list[str]:
-    """The study's headline results from its store (studies.headlines.run_summary), then how
-    to get the rest."""
-    from studies import headlines
-    from studies.store import Store
+    """The study's headline results from its store (aeroshell.studies.headlines.run_summary), then
+    how to get the rest."""
+    from aeroshell.studies import headlines
+    from aeroshell.studies.store import Store
 
     store = Store(folder, None, read_only=True)
     try:

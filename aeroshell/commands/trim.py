@@ -50,7 +50,7 @@ def add_parser(subparsers) -> None:
 
 def run(args) -> int:
     from aeroshell.commands._outputs import plan_outputs
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     if args.alpha is not None and args.cg is not None:
         raise ValueError("give either --alpha (trim line) or --cg (trim angles), not both")
@@ -63,7 +63,7 @@ def run(args) -> int:
     rng = _range(args.range)
     validate.in_range("--beta", args.beta, -90.0, 90.0, "deg")
     mach = float(_args.mach_numbers(str(args.mach), "--mach", one=True)[0])
-    from aero import flow
+    from aeroshell.aero import flow
 
     validate.choice("--model", args.model, flow.MODELS)
     validate.choice("--shadow", args.shadow, ("occlusion", "backface"))
@@ -75,8 +75,8 @@ def run(args) -> int:
                            suffixes={"--plot": (".png", ".pdf", ".svg"), "--csv": (".csv",)})
     _args.check_mesh_size(args.mesh, edge)
 
-    from aero import table as atable
-    from aero import trim
+    from aeroshell.aero import table as atable
+    from aeroshell.aero import trim
 
     tab = atable.read_table(args.table) if args.table else None
     kw = {"model": args.model, "shadow": args.shadow}
@@ -118,7 +118,7 @@ def run(args) -> int:
         if args.csv:
             line.as_frame().to_csv(outputs["--csv"], index=False, float_format="%.10g")
         if args.plot:
-            from aero.trim_plot import plot_trim_line
+            from aeroshell.aero.trim_plot import plot_trim_line
 
             plot_trim_line(body, line, outputs["--plot"],
                            title=f"{args.mesh}: CG trim line at alpha_T = {alpha_deg:g} deg")

@@ -109,7 +109,7 @@ def _alphas(args, vehicles) -> list[float]:
 
 def run(args: argparse.Namespace) -> int:
     from aeroshell.commands._outputs import plan_outputs
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     # Check the cheap inputs before any mesh is built or analysed.
     beta = _args.one_float(args.beta, "--beta", "deg")
@@ -118,9 +118,9 @@ def run(args: argparse.Namespace) -> int:
     validate.integer("--max-faces", args.max_faces, 100, 10_000_000)
     validate.integer("--port", args.port, 1, 65535)
     validate.in_range("--gamma", args.gamma, 1.0, 5.0 / 3.0, low_open=True)
-    from aero import flow
-    from aero.flow import Gas
-    from viewer import scene
+    from aeroshell.aero import flow
+    from aeroshell.aero.flow import Gas
+    from aeroshell.viewer import scene
 
     validate.choice("--model", args.model, flow.MODELS)
     if args.alpha is not None:
@@ -130,7 +130,7 @@ def run(args: argparse.Namespace) -> int:
     _heat_options(args)
     flight = None
     if args.trajectory is not None:  # read and check the history before any mesh is built
-        from viewer import flight as vflight
+        from aeroshell.viewer import flight as vflight
 
         flight = vflight.flight_playback(vflight.read_history(args.trajectory),
                                          duration=playback)
@@ -185,7 +185,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _playback(args) -> float:
     """``--playback`` (s), checked; only with ``--trajectory``."""
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     if args.playback is None:
         return PLAYBACK_S
@@ -200,7 +200,7 @@ def _heat_options(args) -> None:
     """``--velocity``, ``--density`` and ``--regime`` checked; the first two only with
     ``--heat``."""
     from aeroshell.commands.heat import EDGE_MODELS, REGIMES, heat_condition
-    from geometry import validate
+    from aeroshell.geometry import validate
 
     _args.condition(args.density, args.velocity)
     heat_condition(args.density, args.velocity)
@@ -214,7 +214,7 @@ def _heat_options(args) -> None:
 
 def _heat_check(args, gas):
     """Validated ``(density, velocity, options)`` of ``--heat`` (before any mesh is built)."""
-    from aero import heating
+    from aeroshell.aero import heating
 
     if args.velocity is None or args.density is None:
         raise ValueError("--heat needs --velocity (m/s) and --density (kg/m^3)")
@@ -226,7 +226,7 @@ def _heat_check(args, gas):
 def _heat_view(view, mesh, heat):
     """The view coloured by heat flux (W/cm^2), the peak in its notes."""
     from aeroshell.commands.heat import checked_heating
-    from viewer.views import with_surface_values
+    from aeroshell.viewer.views import with_surface_values
 
     rho, v, opt = heat
     # finite and physical before it is drawn
@@ -248,11 +248,11 @@ def _interrupt(signum, frame):
 
 def _live(views, args, flight=None) -> int:
     from aeroshell.commands import _interrupt as interrupt
-    from viewer.drawing import scene_commands
-    from viewer.server import LiveServer
+    from aeroshell.viewer.drawing import scene_commands
+    from aeroshell.viewer.server import LiveServer
 
     if flight is not None:
-        from viewer.flight import flight_scene
+        from aeroshell.viewer.flight import flight_scene
 
         summary = flight_scene(views, flight, max_faces=args.max_faces)
     else:

@@ -4,10 +4,9 @@ import math
 
 import numpy as np
 import pytest
-
-from aero import flow, panel, table
-from aero import testing as vb
-from geometry import shapes
+from aeroshell.aero import flow, panel, table
+from aeroshell.aero import testing as vb
+from aeroshell.geometry import shapes
 
 KINF = flow.cp_max(np.inf, flow.Gas().gamma)
 

@@ -26,14 +26,13 @@ import math
 
 import numpy as np
 import pytest
+from aeroshell.aero import heating as ht
+from aeroshell.aero import heating_table as htab
+from aeroshell.aero import panel
+from aeroshell.geometry import shapes
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 from scipy.signal import savgol_filter
-
-from aero import heating as ht
-from aero import heating_table as htab
-from aero import panel
-from geometry import shapes
 
 DATA = __import__("pathlib").Path(__file__).resolve().parents[2] / "trajectory" / "data" / \
     "pathfinder_atmosphere.dat"

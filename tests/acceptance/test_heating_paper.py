@@ -10,8 +10,8 @@ from __future__ import annotations
 import math
 
 import pytest
+from aeroshell.aero import heating as ht
 
-from aero import heating as ht
 from aeroshell.commands import _args
 
 PAPER_RATIO = 120.93 / 129.05

@@ -9,10 +9,9 @@ if a change makes one pass, the suite says so.
 from __future__ import annotations
 
 import pytest
-
-from sizing import flight_sizing as fs
-from sizing import optimise as op
-from sizing import paper_tables as pt
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.sizing import optimise as op
+from aeroshell.sizing import paper_tables as pt
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +46,7 @@ def test_table4_other_systems_under_the_labelled_eight_engine_alternative(runs):
     engine rule) rebuild Table 4's other systems and payload from the same flight."""
     import dataclasses
 
-    from sizing import ledger as lg
+    from aeroshell.sizing import ledger as lg
 
     r = runs["msl"][0]
     alt = dataclasses.replace(r.problem.sizing, n_engines=8, engine_sizing="tw_limit")
@@ -124,7 +123,7 @@ def test_table4_descent_propellant_at_the_papers_own_site():
     """At "a surface elevation as high as 0 km MOLA" (the paper's Section I on MSL) the
     descent propellant is within 10 % of Table 4's 165 kg (the case's own site is MSL's 2006
     requirement, +1 km MOLA: docs/sizing.md)."""
-    from studies import sizing_cases
+    from aeroshell.studies import sizing_cases
 
     p = sizing_cases.problem({"case": "msl", "landing_elevation_m": 0.0})
     r = fs.size_case(p, op.GAOptions(**{**p.ga, "workers": 2, "progress": False}))

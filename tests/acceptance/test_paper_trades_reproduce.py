@@ -60,7 +60,7 @@ def _read(path):
 
 
 def _cases(name, reading=None):
-    from studies import study
+    from aeroshell.studies import study
 
     return {c.case_id: c for c in study.expand(study.load(name, reading=reading))}
 
@@ -77,7 +77,7 @@ def cases():
 
 @pytest.mark.parametrize("name", list(STORED))
 def test_stored_optima_refly_to_the_stored_numbers(name):
-    from studies import evaluators
+    from aeroshell.studies import evaluators
 
     base, reading, path = STORED[name]
     stored, cases = _read(path), _cases(base, reading)
@@ -107,7 +107,7 @@ def test_stored_optima_refly_to_the_stored_numbers(name):
                          .replace("entry_velocity_kms=", "v").replace("decelerator=", "")
                          .replace("entry_mass_t=", "m"))
 def test_ga_reoptimises_to_the_stored_payload(stored, cases, case_id):
-    from studies import evaluators
+    from aeroshell.studies import evaluators
 
     rows = stored[stored["case_id"] == case_id]
     assert len(rows) == 1, f"{case_id} is not in {CSV}"

@@ -11,11 +11,10 @@ from __future__ import annotations
 import math
 
 import pytest
-
-from aero import areas, calibrate, panel, trim
-from geometry import shapes
-from sizing import packaging as pk
-from sizing import scale_factors as sf
+from aeroshell.aero import areas, calibrate, panel, trim
+from aeroshell.geometry import shapes
+from aeroshell.sizing import packaging as pk
+from aeroshell.sizing import scale_factors as sf
 
 A_SC, A_EL = math.radians(-19.3), math.radians(35.0)
 

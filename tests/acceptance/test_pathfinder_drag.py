@@ -5,10 +5,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from aero import flow, panel
-from aero.reference_data import PATHFINDER_REFERENCE_AREA, pathfinder_cd, pathfinder_cd_continuum
-from geometry import shapes
+from aeroshell.aero import flow, panel
+from aeroshell.aero.reference_data import (
+    PATHFINDER_REFERENCE_AREA,
+    pathfinder_cd,
+    pathfinder_cd_continuum,
+)
+from aeroshell.geometry import shapes
 
 
 @pytest.fixture(scope="module")

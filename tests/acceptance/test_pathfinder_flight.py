@@ -10,9 +10,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-
-from trajectory import aerodynamics, flight_case, fly, planet
-from trajectory.flight_case import pathfinder_entry_latlon
+from aeroshell.trajectory import aerodynamics, flight_case, fly, planet
+from aeroshell.trajectory.flight_case import pathfinder_entry_latlon
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +53,7 @@ def test_state_at_mortar_fire(flown):
 def test_history_agrees_with_the_reconstruction_altitudes(flown):
     """Altitude against time along the whole entry: the reconstruction's column 3 against the
     flown one (the two entry states differ by ~60 m in radius; Tacode: 47 m rms)."""
-    from trajectory.atmosphere import pathfinder_data
+    from aeroshell.trajectory.atmosphere import pathfinder_data
 
     d = pathfinder_data()
     h = flown.history
@@ -79,7 +78,7 @@ def test_time_step_does_not_move_the_answer():
 
 
 def _newtonian(gamma):
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     # aeroshell's own modified-Newtonian CD on a Pathfinder-shaped mesh (2.65 m, shoulder
     # D/40) at alpha 0 over Mach, on the flight's reference area

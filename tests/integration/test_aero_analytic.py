@@ -4,12 +4,11 @@ import math
 
 import numpy as np
 import pytest
+from aeroshell.aero import flow, occlusion, panel
+from aeroshell.aero import testing as vb
+from aeroshell.aero.flow import Gas
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from aero import flow, occlusion, panel
-from aero import testing as vb
-from aero.flow import Gas
 
 GAS = Gas()
 KINF = flow.cp_max(np.inf, GAS.gamma)
@@ -27,7 +26,7 @@ def cone():
 
 @pytest.fixture(scope="module")
 def sphere_cone():
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     return shapes.pathfinder_like(10.0).build(max_edge=0.2)
 
@@ -72,7 +71,7 @@ def test_sharp_cone_ca_cn(cone, a_deg):
 
 
 def test_sphere_cone_ca0_converges_to_analytic():
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     exact = vb.sphere_cone_ca0(70.0, 0.5, KINF)
     assert exact / KINF == pytest.approx(0.8847, abs=5e-5)
@@ -114,7 +113,7 @@ def test_blunt_body_lift_positive_at_negative_alpha(sphere_cone):
 
 
 def test_convergence_under_refinement_sphere_cone_ld():
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     lds = [panel.coefficients(shapes.pathfinder_like(10.0).build(max_edge=me),
                               math.radians(-19.3))["LD"] for me in (0.8, 0.4, 0.2, 0.1)]
@@ -221,7 +220,7 @@ def test_tangent_wedge_on_slender_cone_is_between_wedge_limits(cone):
 
 @pytest.mark.parametrize("a_deg", [0.0, 10.0, 20.0])
 def test_occlusion_on_iad_vehicle_hides_torus_and_backshell_not_the_front(a_deg):
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     m = shapes.IADVehicle().build()
     names = m.metadata["region_names"]

@@ -4,8 +4,8 @@ import importlib
 import json
 
 import pytest
+from aeroshell.aero import table
 
-from aero import table
 from aeroshell import cli
 
 
@@ -24,7 +24,7 @@ def _only_available_commands(monkeypatch):
 
 @pytest.fixture(scope="module")
 def stl(tmp_path_factory):
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     p = tmp_path_factory.mktemp("mesh") / "sc.stl"
     shapes.pathfinder_like(10.0).build(max_edge=0.4).export(p)

@@ -5,14 +5,13 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-
-from aero import flow, panel, table
-from aero import testing as vb
+from aeroshell.aero import flow, panel, table
+from aeroshell.aero import testing as vb
 
 
 @pytest.fixture(scope="module")
 def sphere_cone():
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     return shapes.pathfinder_like(10.0).build(max_edge=0.4)
 

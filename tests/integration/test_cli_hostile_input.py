@@ -118,7 +118,7 @@ def _one_parser():
 
 @pytest.fixture(scope="module")
 def place(tmp_path_factory):
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     d = tmp_path_factory.mktemp("hostile")
     shapes.pathfinder_like(2.0).build(max_edge=0.4).export(d / "m.stl")

@@ -14,8 +14,7 @@ import time
 import urllib.request
 
 import pytest
-
-from viewer.server import LiveServer
+from aeroshell.viewer.server import LiveServer
 
 #: Seconds allowed between SIGINT and exit. The design figure is 0.8 s (the watchdog's
 #: deadline, measured 0.03-1.0 s under load); the margin is for a loaded CI machine.

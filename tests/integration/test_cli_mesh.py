@@ -161,7 +161,7 @@ def test_demo_runs_the_pipeline(demo_outside_the_tree):
         0.68, abs=0.002)
     assert rows["trim line axis crossing sphere-cone, m"]["aeroshell"] == pytest.approx(
         10.35, abs=0.01)
-    from aero.table import read_table
+    from aeroshell.aero.table import read_table
 
     table = read_table(tmp_path / "aero" / "sphere_cone_10m.parquet")
     assert len(table) == 91 * 3

@@ -25,7 +25,7 @@ def files(d: Path) -> list[str]:
 
 @pytest.fixture(scope="module")
 def stl(tmp_path_factory):
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     p = tmp_path_factory.mktemp("m") / "sc.stl"
     shapes.pathfinder_like(10.0).build(max_edge=1.0).export(p)
@@ -67,7 +67,7 @@ def test_a_full_file_system_is_one_line_naming_the_file(tmp_path, capsys, monkey
     one_line_error(rc, err, "--output", "no space left")
     monkeypatch.setattr(os, "statvfs", real)
 
-    from aero import table
+    from aeroshell.aero import table
 
     def full(self, path):
         Path(path).write_bytes(b"partial")
@@ -93,7 +93,9 @@ def test_outputs_are_all_or_nothing(tmp_path, capsys, monkeypatch):
     """A plot that fails after the trim-line CSV was written leaves the old CSV in place."""
     line = tmp_path / "line.csv"
     line.write_text("old\n")
-    import aero.trim_plot
+    import aeroshell.aero.trim_plot  # noqa: F401  (loads the submodule)
+
+    from aeroshell import aero
 
     def broken(*a, **k):
         raise OSError(errno.EACCES, "Permission denied", str(a[2]))
@@ -168,7 +170,7 @@ def test_hostile_mesh_files_are_one_line_naming_the_file(tmp_path, capsys, name,
 
 
 def test_a_mesh_far_outside_the_physical_sizes_is_refused(tmp_path, capsys, stl):
-    from geometry import mesh as gmesh
+    from aeroshell.geometry import mesh as gmesh
 
     m = gmesh.load(stl)
     m.apply_scale(1e20)
@@ -290,8 +292,7 @@ def test_a_projected_area_failure_is_one_line(capsys, monkeypatch):
     """tension-cone --alone at a fine --max-edge made shapely fail (GEOSException) in the
     summary's projected area: it is now one line (the call site catches it)."""
     import shapely
-
-    from geometry import properties
+    from aeroshell.geometry import properties
 
     def fail(*a, **k):
         raise shapely.errors.GEOSException("TopologyException: found two shells")

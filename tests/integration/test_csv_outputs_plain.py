@@ -42,8 +42,8 @@ def flight(tmp_path_factory):
 
 
 def test_fly_csv_reads_with_pandas_and_its_summary_is_in_the_sidecar(flight, capsys):
-    from trajectory.fly import HISTORY_COLUMNS
-    from trajectory.result import read_flight
+    from aeroshell.trajectory.fly import HISTORY_COLUMNS
+    from aeroshell.trajectory.result import read_flight
 
     capsys.readouterr()
     frame, side = _plain(flight / "pf.csv")
@@ -68,7 +68,7 @@ def test_view_plays_back_a_csv_written_by_fly(flight, capsys):
 
 
 def test_aero_csv_reads_with_pandas_and_trims_as_its_parquet_twin(tmp_path, capsys):
-    from aero.table import COLUMNS
+    from aeroshell.aero.table import COLUMNS
 
     for name in ("db.csv", "db.parquet"):
         rc, _, err = _run(capsys, ["aero", *SC, "--alpha=-30:0:2", "--mach", "5,10",
@@ -102,8 +102,8 @@ def test_a_csv_without_its_sidecar_is_one_line(tmp_path, capsys):
 
 
 def test_heat_csv_database_reads_with_pandas_and_in_a_flight_case(tmp_path, capsys):
-    from aero import heating_table as htab
-    from trajectory import flight_case as fc
+    from aeroshell.aero import heating_table as htab
+    from aeroshell.trajectory import flight_case as fc
 
     for name in ("h.csv", "h.parquet"):
         rc, _, err = _run(capsys, ["heat", *SC, "--database", tmp_path / name, "--alpha=-19.3",

@@ -7,9 +7,9 @@ import subprocess
 import sys
 
 import pytest
+from aeroshell.trajectory import fly, result
 
 from aeroshell import cases, cli
-from trajectory import fly, result
 
 
 def _run(args, capsys):

@@ -8,9 +8,9 @@ import subprocess
 import sys
 
 import pytest
+from aeroshell.aero import heating as ht
+from aeroshell.aero import heating_table as htab
 
-from aero import heating as ht
-from aero import heating_table as htab
 from aeroshell import cli
 
 

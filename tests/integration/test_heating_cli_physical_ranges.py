@@ -11,8 +11,8 @@ from __future__ import annotations
 import json
 
 import pytest
+from aeroshell.aero import heating as ht
 
-from aero import heating as ht
 from aeroshell.commands import heat
 from tests.cli_helpers import one_line_error, run
 

@@ -10,10 +10,10 @@ import math
 import numpy as np
 import pytest
 import trimesh
+from aeroshell.aero import flow
+from aeroshell.aero import heating as ht
+from aeroshell.aero import heating_kernels as hk
 
-from aero import flow
-from aero import heating as ht
-from aero import heating_kernels as hk
 from aeroshell.commands import _args
 
 GAMMA = 1.29
@@ -122,7 +122,7 @@ def test_edge_model_is_validated():
 def test_database_nodes_are_direct_solutions(cone):
     """The database's density scaling stays exact with the sonic-corner edge (the sonic line
     depends on the flow direction only): its nodes equal direct solutions."""
-    from aero import heating_table
+    from aeroshell.aero import heating_table
 
     opt = ht.HeatingOptions(edge="sonic-corner")
     rho = np.exp(np.linspace(math.log(1e-4), math.log(1e-2), 3))

@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 import trimesh
+from aeroshell.aero import heating as ht
 
-from aero import heating as ht
 from aeroshell.commands import _args
 
 LAM = ht.HeatingOptions(regime="laminar", nose_radius=1.0)

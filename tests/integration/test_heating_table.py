@@ -7,10 +7,10 @@ import math
 
 import numpy as np
 import pytest
+from aeroshell.aero import heating as ht
+from aeroshell.aero import heating_kernels as hk
+from aeroshell.aero import heating_table as htab
 
-from aero import heating as ht
-from aero import heating_kernels as hk
-from aero import heating_table as htab
 from aeroshell.commands import _args
 
 ALPHA = -19.3

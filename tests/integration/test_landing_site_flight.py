@@ -9,9 +9,9 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from aeroshell.trajectory import flight_case, fly, result
 
 from aeroshell import cli
-from trajectory import flight_case, fly, result
 
 
 @pytest.fixture(scope="module")

@@ -16,8 +16,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def test_quick_run_writes_results_manifest_and_docs_and_resumes(regen, tmp_path):
     import pandas as pd
-
-    from studies import tables
+    from aeroshell.studies import tables
 
     docs = tmp_path / "tree"
     for rel in regen.MARKDOWN:

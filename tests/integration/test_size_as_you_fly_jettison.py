@@ -7,12 +7,11 @@ import dataclasses
 
 import numpy as np
 import pytest
-
-from sizing import flight_sizing as fs
-from sizing import ledger as lg
-from studies import sizing_cases as sc
-from trajectory import flight_case
-from trajectory import fly as tfly
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.sizing import ledger as lg
+from aeroshell.studies import sizing_cases as sc
+from aeroshell.trajectory import flight_case
+from aeroshell.trajectory import fly as tfly
 
 
 def _nominal(p):
@@ -141,7 +140,7 @@ def test_jettison_is_the_ledgers_rule():
     j = lg.Jettison(cfg)
     seen = {"heat_load": 3.0e7, "q_max": 9.0e3, "q_deploy": 600.0, "first": False,
             "decelerator_jettisoned": False}
-    from sizing import mass_models as mm
+    from aeroshell.sizing import mass_models as mm
 
     want = (mm.dgb_parachute(19.7) + 0.14 * 2616.0 + mm.heatshield_tps_eq1(3000.0, 2616.0)
             + mm.forebody_structure_eq2(9.0e3, 2616.0))

@@ -38,7 +38,7 @@ def test_size_errors(tmp_path, capsys):
     assert cli.main(["size", "msl", "-o", str(f)]) == 2
     assert "not a folder" in capsys.readouterr().err
     bad = tmp_path / "bad.toml"
-    bad.write_text((__import__("trajectory.flight_case", fromlist=["x"]).CASES_DIR
+    bad.write_text((__import__("aeroshell.trajectory.flight_case", fromlist=["x"]).CASES_DIR
                     / "msl.toml").read_text() + "\n[extra]\n")
     text = bad.read_text().replace("n_engines = 1", "n_engines = 1\nbogus = 1")
     bad.write_text(text)
@@ -48,7 +48,7 @@ def test_size_errors(tmp_path, capsys):
 
 def _size_changed_msl(tmp_path, capsys, *changes):
     """``aeroshell size --json`` on the MSL case with text replacements, a tiny GA: the JSON."""
-    from trajectory import flight_case
+    from aeroshell.trajectory import flight_case
 
     text = (flight_case.CASES_DIR / "msl.toml").read_text()
     for old, new in changes:
@@ -83,7 +83,7 @@ def test_size_text_explains_its_constraints_and_convergence(capsys):
     """The text output says what each constraint measures (the T/W basis among them), shows
     the touchdown as a pass/fail check rather than a zero margin, and says whether the GA
     was still climbing; its T/W equals the JSON's, which is on fly's basis (entry weight)."""
-    from sizing import constraints as cs
+    from aeroshell.sizing import constraints as cs
 
     argv = ["size", "msl", "--generations", "2", "--population", "6"]
     assert cli.main(argv) == 0

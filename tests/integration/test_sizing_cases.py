@@ -5,9 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from sizing import flight_sizing as fs
-from sizing import mass_models as mm
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.sizing import mass_models as mm
 
 
 @pytest.mark.parametrize("case", ["msl", "human", "design_space_40t_iad30"])
@@ -43,7 +42,7 @@ def test_design_variables_reach_the_flight():
 
 
 def test_k_factors_from_the_vehicles_own_areas(tmp_path):
-    from trajectory import flight_case
+    from aeroshell.trajectory import flight_case
 
     text = (flight_case.CASES_DIR / "human.toml").read_text()
     text = text.replace('k_source = "blunt"', 'k_source = "vehicle"  #', 1)
@@ -59,7 +58,7 @@ def test_k_factors_from_the_vehicles_own_areas(tmp_path):
 
 
 def test_study_setting_landing_elevation_moves_the_ground_not_the_areoid():
-    from studies import sizing_cases
+    from aeroshell.studies import sizing_cases
 
     base = sizing_cases.problem({"case": "msl"}).flight
     low = sizing_cases.problem({"case": "msl", "landing_elevation_m": -3682.0}).flight

@@ -15,10 +15,9 @@ import math
 
 import numpy as np
 import pytest
-
-from sizing import flight_sizing as fs
-from studies import sizing_cases as sc
-from trajectory import fly as tfly
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.studies import sizing_cases as sc
+from aeroshell.trajectory import fly as tfly
 
 SETTINGS = {"entry_mass_t": 20, "entry_velocity_kms": 4.0, "decelerator": "none"}
 LIFT_UP = [-12.0] + [0.0] * 8
@@ -48,7 +47,7 @@ def vehicles():
 
 
 def test_case_aerodynamics_are_the_panel_solutions_and_the_papers(vehicles):
-    from studies import evaluators as ev
+    from aeroshell.studies import evaluators as ev
 
     _, slender = vehicles
     a = slender.flight.aero

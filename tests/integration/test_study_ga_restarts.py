@@ -4,9 +4,8 @@ single run is, so it can never land less payload than that run."""
 from __future__ import annotations
 
 import pytest
-
-from studies import evaluators
-from studies.study import Case
+from aeroshell.studies import evaluators
+from aeroshell.studies.study import Case
 
 SETTINGS = {"vehicle": "sphere_cone_10m", "entry_mass_t": 20, "entry_velocity_kms": 4.0,
             "decelerator": "iad30", "population": 6, "generations": 2}

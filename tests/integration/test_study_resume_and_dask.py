@@ -13,12 +13,11 @@ import time
 from pathlib import Path
 
 import pytest
-
-from sizing import executors
-from studies import executors as dask_executor
-from studies import run as srun
-from studies import study as st
-from studies.store import Store
+from aeroshell.sizing import executors
+from aeroshell.studies import executors as dask_executor
+from aeroshell.studies import run as srun
+from aeroshell.studies import study as st
+from aeroshell.studies.store import Store
 
 ROOT = Path(__file__).resolve().parents[2]
 

@@ -17,10 +17,9 @@ import time
 from pathlib import Path
 
 import pytest
-
-from studies import run as srun
-from studies import study as st
-from studies.store import Store
+from aeroshell.studies import run as srun
+from aeroshell.studies import study as st
+from aeroshell.studies.store import Store
 
 STUDY = """
 name = "scheduler-check"

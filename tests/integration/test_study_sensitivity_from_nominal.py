@@ -7,9 +7,8 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 import pytest
-
-from sizing import flight_sizing as fs
-from studies import evaluators, sizing_cases
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.studies import evaluators, sizing_cases
 
 BASE = {"vehicle": "sphere_cone_10m", "entry_mass_t": 20, "entry_velocity_kms": 4.0,
         "decelerator": "iad30", "population": 6, "generations": 2, "from_nominal": True,

@@ -1,12 +1,11 @@
-"""``studies.evaluators.evaluate_stored_design``: a GA optimum's design, flown and sized again
-without the GA, gives back the optimum's own numbers (the reproduction test's premise)."""
+"""``aeroshell.studies.evaluators.evaluate_stored_design``: a GA optimum's design, flown and sized
+again without the GA, gives back the optimum's own numbers (the reproduction test's premise)."""
 
 from __future__ import annotations
 
 import pytest
-
-from studies import evaluators
-from studies.study import Case
+from aeroshell.studies import evaluators
+from aeroshell.studies.study import Case
 
 SETTINGS = {"vehicle": "sphere_cone_10m", "entry_velocity_kms": 4.0, "decelerator": "srp",
             "entry_mass_t": 20, "population": 6, "generations": 2}

@@ -7,9 +7,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-
-from trajectory import decelerators, descent, eom_tables, flight_case, fly
-from trajectory.planet import G0
+from aeroshell.trajectory import decelerators, descent, eom_tables, flight_case, fly
+from aeroshell.trajectory.planet import G0
 
 
 @pytest.fixture(scope="module")
@@ -25,7 +24,7 @@ def _drag_jump(res, phase_before, phase_after):
 
 
 def test_iad_from_the_panel_solution_deploys_at_mach_5_and_goes_subsonic(msl):
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     body = shapes.pathfinder_like(4.5)
     iad = decelerators.IAD(diameter=10.0, deploy_mach=5.0)

@@ -7,10 +7,9 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-
-from sizing import flight_sizing as fs
-from studies import sizing_cases
-from trajectory import fly as tfly
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.studies import sizing_cases
+from aeroshell.trajectory import fly as tfly
 
 
 def test_iad_jettisoned_at_mach_0p8_hands_over_to_the_gravity_turn():

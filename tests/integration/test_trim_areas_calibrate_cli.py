@@ -17,7 +17,7 @@ def _run(capsys, *argv):
 
 @pytest.fixture(scope="module")
 def stl(tmp_path_factory):
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     p = tmp_path_factory.mktemp("mesh") / "sc.stl"
     shapes.pathfinder_like(10.0).build(max_edge=0.5).export(p)

@@ -11,9 +11,8 @@ import os
 
 import numpy as np
 import pytest
-
-from geometry import shapes
-from viewer import browser, colours, scene
+from aeroshell.geometry import shapes
+from aeroshell.viewer import browser, colours, scene
 
 
 def _need_chromium() -> None:

@@ -14,9 +14,9 @@ import urllib.request
 from pathlib import Path
 
 import pytest
+from aeroshell.viewer.server import LiveServer, PortInUseError
 
 from aeroshell.cli import main
-from viewer.server import LiveServer, PortInUseError
 
 #: Coarse built-in meshes keep these tests fast.
 COARSE = ["--max-edge", "0.6"]

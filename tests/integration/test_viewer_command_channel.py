@@ -17,11 +17,10 @@ import urllib.request
 from pathlib import Path
 
 import pytest
-
-from viewer import _meshcat as mc
-from viewer import scene
-from viewer.drawing import scene_commands
-from viewer.server import NOT_AUTHORISED, LiveServer
+from aeroshell.viewer import _meshcat as mc
+from aeroshell.viewer import scene
+from aeroshell.viewer.drawing import scene_commands
+from aeroshell.viewer.server import NOT_AUTHORISED, LiveServer
 
 zmq = pytest.importorskip("zmq")
 
@@ -182,7 +181,7 @@ def test_messages_from_a_websocket_client_never_reach_the_command_socket():
 
 def test_a_server_started_without_the_secret_refuses_to_serve():
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[2]))
-    out = subprocess.run([sys.executable, "-m", "viewer.server", "--port", "7460"],
+    out = subprocess.run([sys.executable, "-m", "aeroshell.viewer.server", "--port", "7460"],
                          input=b"", capture_output=True, timeout=60, env=env)
     assert out.returncode == 3
     assert out.stdout.decode().strip() == ("error=the viewer server needs its session secret "
@@ -209,8 +208,7 @@ def test_overlay_text_is_escaped_in_the_live_and_the_static_page(tmp_path):
 
 def test_flight_state_text_is_escaped_in_the_heads_up_display():
     import numpy as np
-
-    from viewer.flight import FlightPlayback, hud_html
+    from aeroshell.viewer.flight import FlightPlayback, hud_html
 
     text = ("t 0.0 s | entry", f"t 1.0 s | </script>{INJECTED}<!--")
     pb = FlightPlayback(time=np.array([0.0, 1.0]), alpha_deg=np.zeros(2), bank_deg=np.zeros(2),

@@ -81,9 +81,8 @@ def test_bad_trajectories_are_one_line_errors(history, tmp_path, capsys):
 
 def test_the_page_shows_the_state_of_the_animation_clock(history, tmp_path):
     """In a real browser, the state display follows meshcat's animation clock."""
+    from aeroshell.viewer import browser
     from test_viewer_browser import _need_chromium
-
-    from viewer import browser
 
     _need_chromium()
     run = tmp_path / "x.parquet"

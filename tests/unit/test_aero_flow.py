@@ -1,15 +1,14 @@
-"""aero.flow: Cp_max, directions, wind axes, shock and expansion relations, validation."""
+"""aeroshell.aero.flow: Cp_max, directions, wind axes, shock and expansion relations, validation."""
 
 import math
 import warnings
 
 import numpy as np
 import pytest
+from aeroshell.aero import flow
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
-
-from aero import flow
 
 
 def _pitot_independent(m: float, g: float) -> float:

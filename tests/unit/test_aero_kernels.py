@@ -1,10 +1,9 @@
-"""aero.kernels against the plain numpy implementation and direct per-face sums."""
+"""aeroshell.aero.kernels against the plain numpy implementation and direct per-face sums."""
 
 import numpy as np
+from aeroshell.aero import flow, kernels, numpy_ref
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-from aero import flow, kernels, numpy_ref
 
 
 def _random_faces(rng, nf):

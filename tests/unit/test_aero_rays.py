@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
-
-from aero import occlusion
-from geometry import shapes
+from aeroshell.aero import occlusion
+from aeroshell.geometry import shapes
 
 
 def test_threaded_ray_batches_equal_one_batch(monkeypatch):

@@ -1,13 +1,13 @@
-"""Wetted/backshell areas (aero.areas) and shape calibration (aero.calibrate)."""
+"""Wetted/backshell areas (aeroshell.aero.areas) and shape calibration
+(aeroshell.aero.calibrate)."""
 
 from __future__ import annotations
 
 import math
 
 import pytest
-
-from aero import areas, calibrate
-from geometry import shapes
+from aeroshell.aero import areas, calibrate
+from aeroshell.geometry import shapes
 
 
 @pytest.fixture(scope="module")

@@ -9,12 +9,12 @@ import tomllib
 from pathlib import Path
 
 import pytest
+from aeroshell.geometry import schema
+from aeroshell.sizing import case_schema as scs
+from aeroshell.studies import settings_schema
+from aeroshell.trajectory import flight_schema as fsch
 
 from aeroshell import case_schema as acs
-from geometry import schema
-from sizing import case_schema as scs
-from studies import settings_schema
-from trajectory import flight_schema as fsch
 
 ROOT = Path(__file__).resolve().parents[2]
 MSL = (ROOT / "aeroshell" / "cases" / "msl.toml").read_text()
@@ -134,9 +134,9 @@ def test_every_shipped_case_passes_and_names_its_inputs(tmp_path):
 
 
 def test_copied_names_match_the_modules_they_come_from():
-    from aero import heating
-    from sizing import mass_models, scale_factors
-    from trajectory import flight_case
+    from aeroshell.aero import heating
+    from aeroshell.sizing import mass_models, scale_factors
+    from aeroshell.trajectory import flight_case
 
     assert set(fsch.PLANETS) == set(flight_case.PLANETS)
     assert fsch.REGIMES == heating.REGIMES and fsch.EDGE_MODELS == heating.EDGE_MODELS
@@ -150,7 +150,7 @@ def test_copied_names_match_the_modules_they_come_from():
 
 def test_every_flight_dataclass_field_has_a_schema_key():
     """A key the flight reads but the schema refuses would make a valid case unusable."""
-    from trajectory import decelerators, descent, fly
+    from aeroshell.trajectory import decelerators, descent, fly
 
     def keys(t):
         return set(t.keys) | {k for v in t.variants.values() for k in v.keys}
@@ -176,9 +176,10 @@ def test_a_case_is_checked_without_numpy(tmp_path):
 
 
 def test_the_library_loaders_refuse_with_the_same_line(tmp_path):
-    """trajectory.flight_case.load and sizing.flight_sizing.load check their tables too."""
-    from sizing import flight_sizing
-    from trajectory import flight_case
+    """aeroshell.trajectory.flight_case.load and aeroshell.sizing.flight_sizing.load check their
+    tables too."""
+    from aeroshell.sizing import flight_sizing
+    from aeroshell.trajectory import flight_case
 
     path = _case(tmp_path, MSL.replace("altitude = 125.0e3", "altitude = 1e300"))
     for load in (flight_case.load, flight_sizing.load):

@@ -106,9 +106,9 @@ def test_no_sphinx_markup_in_help(name, parser):
 
 
 def test_markup_removal_keeps_flag_tables_aligned():
-    text = "``--alpha``         angles\n``-o/--output``     the table; see :mod:`aero.flow`\n"
+    text = "``--alpha``         angles\n``-o/--output``     the table; see :mod:`aeroshell.aero.flow`\n"
     out = cli.plain_text(text)
-    assert out == "--alpha             angles\n-o/--output         the table; see aero.flow\n"
+    assert out == "--alpha             angles\n-o/--output         the table; see aeroshell.aero.flow\n"
 
 
 @pytest.mark.parametrize("command", ["aero", "calibrate", "fly", "size", "study", "demo",
@@ -149,9 +149,8 @@ def test_the_aero_progress_bar_ends_at_its_total(monkeypatch):
     pytest.importorskip("tqdm")
     import numpy as np
     import tqdm
-
-    from aero import panel
-    from geometry import shapes
+    from aeroshell.aero import panel
+    from aeroshell.geometry import shapes
 
     bars = []
 

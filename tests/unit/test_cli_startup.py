@@ -14,7 +14,7 @@ from aeroshell import cli
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 HEAVY = ("numpy", "trimesh", "numba", "pandas", "meshcat", "scipy", "shapely", "matplotlib",
-         "viewer", "aero", "geometry.mesh")
+         "viewer", "aero", "aeroshell.geometry.mesh")
 
 _SNIPPET = r"""
 import json, sys
@@ -44,11 +44,12 @@ def test_help_imports_no_heavy_library(command):
 
 
 def test_help_defaults_mirror_the_library():
-    from aero import flow
+    from aeroshell.aero import flow
+    from aeroshell.geometry import shapes
+    from aeroshell.viewer import scene, server
+
     from aeroshell import cases
     from aeroshell.commands import _defaults as d
-    from geometry import shapes
-    from viewer import scene, server
 
     assert d.MODELS == flow.MODELS
     assert (d.GAS_GAMMA, d.GAS_NAME) == (flow.Gas().gamma, flow.Gas().name)
@@ -76,7 +77,7 @@ print(json.dumps([rc, sorted(m for m in sys.modules)]), file=sys.stderr)
                        cwd=ROOT, timeout=300)
     rc, loaded = json.loads(r.stderr.strip().splitlines()[-1])
     assert rc == 0
-    assert "geometry.mesh" in loaded  # it did the work
+    assert "aeroshell.geometry.mesh" in loaded  # it did the work
     viewer = sorted(m for m in loaded if m.split(".")[0] in ("viewer", "meshcat"))
     assert viewer == []
 

@@ -7,9 +7,8 @@ import math
 
 import numpy as np
 import pytest
-
-from aero import flow, panel
-from geometry import shapes
+from aeroshell.aero import flow, panel
+from aeroshell.geometry import shapes
 
 
 @pytest.fixture(scope="module")
@@ -90,7 +89,7 @@ def test_reference_values_of_the_shapes():
 
 # ---------------------------------------------------------------- flight conventions (README)
 def _flight(bank_deg: float, heading_deg: float = 0.0, fpa_deg: float = -12.0):
-    from trajectory import aerodynamics, atmosphere, fly, planet
+    from aeroshell.trajectory import aerodynamics, atmosphere, fly, planet
 
     mars = planet.MARS.spherical()
     return fly.fly(fly.FlightConfig(

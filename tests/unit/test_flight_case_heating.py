@@ -7,9 +7,8 @@ import math
 
 import numpy as np
 import pytest
-
-from trajectory import flight_case as fc
-from trajectory import heating
+from aeroshell.trajectory import flight_case as fc
+from aeroshell.trajectory import heating
 
 D = 10.0
 SHAPE = {"type": "pathfinder_like", "diameter": D}
@@ -61,9 +60,9 @@ def test_turbulent_exceeds_laminar_and_grows_faster_with_density(laminar, turbul
 
 
 def test_database_file_gives_the_mesh_solution(tmp_path, turbulent):
-    from aero import heating as ah
-    from aero import heating_table as ht
-    from geometry import shapes
+    from aeroshell.aero import heating as ah
+    from aeroshell.aero import heating_table as ht
+    from aeroshell.geometry import shapes
 
     mesh = shapes.build(shapes.pathfinder_like(D), max_edge=D / 20)
     db = ht.build_database(mesh, [-19.3], options=ah.HeatingOptions(regime="turbulent"))

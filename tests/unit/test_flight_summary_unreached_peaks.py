@@ -11,12 +11,12 @@ import argparse
 import math
 
 import numpy as np
+from aeroshell.trajectory import eom, flight_case, fly
+from aeroshell.trajectory.segment import Segment
 
 from aeroshell.commands import fly as fly_cmd
-from trajectory import eom, flight_case, fly
-from trajectory.segment import Segment
 
-START = -1e300  # what trajectory.eom's peak trackers hold before their first sample
+START = -1e300  # what aeroshell.trajectory.eom's peak trackers hold before their first sample
 
 
 def _segment(acc, acc_t, heat, heat_t, q, q_t, t_end=0.0) -> Segment:

@@ -60,7 +60,7 @@ def _frame(rows):
 
 
 def test_best_payload_is_the_largest_feasible_positive_payload(regen):
-    from studies import tables
+    from aeroshell.studies import tables
 
     f = _frame([
         {"decelerator": "iad20", "entry_mass_t": 20, "payload_t": 9.0, "payload": 9e3,

@@ -5,9 +5,8 @@ from __future__ import annotations
 import math
 
 import pytest
-
-from geometry import mesh as gmesh
-from geometry import shapes
+from aeroshell.geometry import mesh as gmesh
+from aeroshell.geometry import shapes
 
 
 def test_default_is_the_papers_10_by_30_m_vehicle():

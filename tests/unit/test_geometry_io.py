@@ -5,9 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import trimesh
-
-from geometry import mesh as gmesh
-from geometry import shapes
+from aeroshell.geometry import mesh as gmesh
+from aeroshell.geometry import shapes
 
 
 @pytest.fixture

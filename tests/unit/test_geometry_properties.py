@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from aeroshell.geometry import mesh as gmesh
+from aeroshell.geometry import shapes
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-from geometry import mesh as gmesh
-from geometry import shapes
 
 FAST = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 

@@ -6,9 +6,8 @@ import math
 
 import numpy as np
 import pytest
-
-from geometry import mesh as gmesh
-from geometry import shapes
+from aeroshell.geometry import mesh as gmesh
+from aeroshell.geometry import shapes
 
 
 def forebody_area(m) -> float:

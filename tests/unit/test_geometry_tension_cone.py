@@ -6,10 +6,9 @@ import math
 
 import numpy as np
 import pytest
-
-from geometry import mesh as gmesh
-from geometry import shapes
-from geometry import tension_cone as tc
+from aeroshell.geometry import mesh as gmesh
+from aeroshell.geometry import shapes
+from aeroshell.geometry import tension_cone as tc
 
 
 def test_closed_form_meridian_solves_the_ode():
@@ -107,7 +106,7 @@ def test_a_shell_longer_than_its_diameter_is_refused_with_the_valid_attachment_r
     import re
     import warnings
 
-    from geometry.iad import IAD_SHELL_LENGTH_MAX_RATIO
+    from aeroshell.geometry.iad import IAD_SHELL_LENGTH_MAX_RATIO
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no overflow warning on the way

@@ -8,9 +8,8 @@ import warnings
 
 import numpy as np
 import pytest
-
-from aero import heating as ht
-from aero import heating_kernels as hk
+from aeroshell.aero import heating as ht
+from aeroshell.aero import heating_kernels as hk
 
 
 @pytest.mark.parametrize("rho, v, rn", [(3e-4, 5000.0, 2.5), (1e-6, 7500.0, 0.66),

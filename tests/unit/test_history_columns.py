@@ -7,12 +7,11 @@ import dataclasses
 
 import numpy as np
 import pytest
-
-from sizing import constraints as cs
-from sizing import flight_sizing as fs
-from sizing import ledger as lg
-from trajectory import flight_case
-from trajectory import fly as tfly
+from aeroshell.sizing import constraints as cs
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.sizing import ledger as lg
+from aeroshell.trajectory import flight_case
+from aeroshell.trajectory import fly as tfly
 
 
 @pytest.mark.parametrize("case", ["pathfinder", "msl"])

@@ -270,8 +270,9 @@ def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 
 
 def test_no_module_imports_itself_round_a_circle():
-    """No import circle between modules, lazy imports included (studies.dispersions <->
-    studies.evaluators and trajectory.flight_case <-> trajectory.fly were two)."""
+    """No import circle between modules, lazy imports included (aeroshell.studies.dispersions <->
+    aeroshell.studies.evaluators and aeroshell.trajectory.flight_case <-> aeroshell.trajectory.fly
+    were two)."""
     graph = _module_graph()
     assert sum(map(len, graph.values())) > 100  # the graph sees the project's imports
     assert _cycles(graph) == []

@@ -23,7 +23,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 
 _SNIPPET = r"""
 import json, re, numpy as np
-from aero import kernels
+from aeroshell.aero import kernels
 n = np.ones((3, 10)) / 3 ** 0.5
 g = np.ones((6, 10))
 d = np.array([[1.0, 0.0, 0.0]])
@@ -55,7 +55,7 @@ def assembly(tmp_path_factory):
 
 
 def test_every_hot_kernel_was_inspected(assembly):
-    from aero import kernels
+    from aeroshell.aero import kernels
 
     assert set(assembly) == set(kernels.HOT_KERNELS)
     for name, info in assembly.items():

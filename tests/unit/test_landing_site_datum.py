@@ -11,8 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from trajectory import atmosphere, datum, flight_case, planet
+from aeroshell.trajectory import atmosphere, datum, flight_case, planet
 
 
 def test_areoid_is_the_mola_equator_and_has_the_rotating_j2_flattening():
@@ -117,7 +116,7 @@ def test_site_and_ground_altitude_together_are_refused():
 
 def test_every_built_in_case_names_its_site_and_source():
     files = [flight_case.CASES_DIR / f"{n}.toml" for n in flight_case.names()]
-    studies_cases = Path(str(resources.files("studies").joinpath("cases")))
+    studies_cases = Path(str(resources.files("aeroshell.studies").joinpath("cases")))
     files += sorted(studies_cases.glob("*.toml"))
     assert len(files) >= 6
     for p in files:

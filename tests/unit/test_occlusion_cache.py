@@ -6,8 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import trimesh
-
-from aero import flow, occlusion, panel
+from aeroshell.aero import flow, occlusion, panel
 
 
 def _concave():
@@ -66,7 +65,7 @@ def test_memory_bound_evicts_older_sweeps(monkeypatch):
 
 
 def test_convex_soup_casts_no_rays(monkeypatch, tmp_path):
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     shapes.pathfinder_like(10.0).build(max_edge=1.5).export(tmp_path / "sc.stl")
     soup = trimesh.load(tmp_path / "sc.stl", process=False)

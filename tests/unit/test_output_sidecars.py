@@ -8,9 +8,9 @@ import json
 
 import pandas as pd
 import pytest
+from aeroshell.geometry.files import read_frame, sidecar_of, write_frame
 
 from aeroshell.commands._outputs import OutputError, plan_outputs
-from geometry.files import read_frame, sidecar_of, write_frame
 
 TAG = "# aeroshell-table "
 

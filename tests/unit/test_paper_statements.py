@@ -5,9 +5,8 @@ from __future__ import annotations
 
 import pandas as pd
 import pytest
-
-from studies import paper_statements as ps
-from studies import study
+from aeroshell.studies import paper_statements as ps
+from aeroshell.studies import study
 
 B, S = ps.BLUNT, ps.SLENDER
 

@@ -20,12 +20,12 @@ SCRIPT = textwrap.dedent("""
     import numpy as np
     import pandas as pd
     from matplotlib.figure import Figure
-    from aero import trim, trim_plot
-    from geometry import shapes
-    from sizing import optimise
-    from studies import dispersions, figures
-    from trajectory import plots
-    from trajectory.fly import fly_ballistic
+    from aeroshell.aero import trim, trim_plot
+    from aeroshell.geometry import shapes
+    from aeroshell.sizing import optimise
+    from aeroshell.studies import dispersions, figures
+    from aeroshell.trajectory import plots
+    from aeroshell.trajectory.fly import fly_ballistic
 
     out, tmp = {}, Path(tempfile.mkdtemp())
     r = fly_ballistic(585.3, 5.526, 1.6, 125e3, 7400.0, -14.0, stop_time=120.0)

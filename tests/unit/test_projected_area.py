@@ -7,9 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import trimesh
-
-from geometry import mesh as gmesh
-from geometry import shapes
+from aeroshell.geometry import mesh as gmesh
+from aeroshell.geometry import shapes
 
 DIRECTIONS = [(1.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.3, 0.2, 0.9), (-1.0, 0.0, 0.0)]
 
@@ -100,7 +99,7 @@ def test_convexity_from_the_meridian_agrees_with_the_mesh_test(shape):
 
 
 def test_a_concave_meridian_is_not_taken_as_convex():
-    from geometry.profiles import Segment
+    from aeroshell.geometry.profiles import Segment
 
     wavy = np.array([[0.0, 0.0], [1.0, 0.5], [0.6, 1.0], [1.0, 1.5], [0.0, 2.0]])  # (r, x)
     assert not gmesh._convex_meridian([Segment("body", wavy)])

@@ -8,8 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 import pandas as pd
 import pytest
-
-from sizing import constraints as cs
+from aeroshell.sizing import constraints as cs
 
 DATA = Path(cs.__file__).parent / "data"
 #: The built-in curve and the two other +Ax rows of the same table (NASA-STD-3001 Vol. 2).
@@ -113,7 +112,7 @@ def test_heat_rate_skip_tw_and_user():
 def test_thrust_to_weight_uses_the_cases_limit():
     """The ledger's T/W is held to the case's own limit (3 by default; the paper's IV.B
     excursion to 6 must be allowed T/W 5 and refused T/W 7)."""
-    from sizing import ledger as lg
+    from aeroshell.sizing import ledger as lg
 
     t = np.linspace(0.0, 10.0, 11)
     h = pd.DataFrame({"t": t, "deceleration_g": 0.0, "heat_rate": 0.0, "altitude": 1e4})
@@ -131,7 +130,7 @@ def test_thrust_to_weight_uses_the_cases_limit():
 
 
 def test_retropropulsion_accepts_the_papers_tw_6_excursion():
-    from trajectory import decelerators as dc
+    from aeroshell.trajectory import decelerators as dc
 
     assert dc.Retropropulsion(tw=6.0).tw == 6.0
     with pytest.raises(ValueError, match="srp tw"):

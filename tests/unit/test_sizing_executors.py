@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import pytest
-
-from sizing import executors as ex
+from aeroshell.sizing import executors as ex
 
 
 def square(x):

@@ -5,10 +5,9 @@ from __future__ import annotations
 import math
 
 import pytest
-
-from geometry import shapes
-from sizing import packaging as pk
-from sizing import scale_factors as sf
+from aeroshell.geometry import shapes
+from aeroshell.sizing import packaging as pk
+from aeroshell.sizing import scale_factors as sf
 
 
 def test_paper_factors():

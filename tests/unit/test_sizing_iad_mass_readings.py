@@ -10,10 +10,9 @@ from types import SimpleNamespace
 import numpy as np
 import pandas as pd
 import pytest
-
-from sizing import flight_sizing as fs
-from sizing import ledger as lg
-from sizing import mass_models as mm
+from aeroshell.sizing import flight_sizing as fs
+from aeroshell.sizing import ledger as lg
+from aeroshell.sizing import mass_models as mm
 
 #: A synthetic tension cone (m, m², m³): round numbers for a hand calculation.
 PROPS = {"shell_area": 500.0, "torus_major_radius": 15.0, "torus_minor_radius": 0.5,

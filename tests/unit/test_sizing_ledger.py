@@ -8,10 +8,9 @@ from types import SimpleNamespace
 import numpy as np
 import pandas as pd
 import pytest
-
-from geometry import shapes
-from sizing import ledger as lg
-from sizing import mass_models as mm
+from aeroshell.geometry import shapes
+from aeroshell.sizing import ledger as lg
+from aeroshell.sizing import mass_models as mm
 
 
 def flight(m0=2616.0, burned=0.08, thrust=3.0e4, events=None, t_ign=300.0, t_td=340.0):
@@ -147,8 +146,7 @@ def test_a_diverged_flight_is_not_sized():
     """A phase whose peak q is not finite (JSON null: the integration diverged) is refused,
     so the optimiser records the design as failed rather than sizing a structure on it."""
     import pandas as pd
-
-    from sizing import ledger
+    from aeroshell.sizing import ledger
 
     history = pd.DataFrame({"t": [0.0, 1.0], "dynamic_pressure": [0.0, 10.0]})
     ok = {"phases": [{"t_start": 0.0, "peak_dynamic_pressure": 12.0}]}

@@ -5,9 +5,8 @@ from __future__ import annotations
 import math
 
 import pytest
-
-from geometry import shapes
-from sizing import mass_models as mm
+from aeroshell.geometry import shapes
+from aeroshell.sizing import mass_models as mm
 
 
 def test_eq1_tps_hand_calculation():

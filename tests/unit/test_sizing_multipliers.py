@@ -4,9 +4,8 @@ sized, and what follows sees it (the propellant of a heavier vehicle at ignition
 from __future__ import annotations
 
 import pytest
+from aeroshell.sizing import ledger as lg
 from test_sizing_ledger import flight
-
-from sizing import ledger as lg
 
 
 def _ledger(**mult):

@@ -7,9 +7,8 @@ import math
 
 import numpy as np
 import pytest
-
-from sizing import optimise as op
-from sizing.constraints import Constraint
+from aeroshell.sizing import optimise as op
+from aeroshell.sizing.constraints import Constraint
 
 
 def disc(x, radius=1.0):

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import pytest
-
-from sizing import mass_models as mm
-from sizing import paper_tables as pt
+from aeroshell.sizing import mass_models as mm
+from aeroshell.sizing import paper_tables as pt
 
 
 def test_tables_add_up_to_the_entry_mass():

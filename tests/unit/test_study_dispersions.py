@@ -5,9 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
-
-from studies import dispersions as dp
-from trajectory import atmosphere as am
+from aeroshell.studies import dispersions as dp
+from aeroshell.trajectory import atmosphere as am
 
 
 def test_draws_are_the_case_seed_and_have_the_stated_sigmas():

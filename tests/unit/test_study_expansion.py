@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from studies import study as st
+from aeroshell.studies import study as st
 
 
 def _study(**kw):
@@ -144,7 +143,7 @@ def test_colliding_case_ids_are_refused_naming_both(kw, first, second):
 
 
 def test_colliding_case_ids_are_refused_before_the_first_case(tmp_path):
-    from studies import run as srun
+    from aeroshell.studies import run as srun
 
     s = st.Study(name="s", evaluate="packaging", factors={"case": ["x"]},
                  cases=[{"label": "x"}])
@@ -169,7 +168,7 @@ def test_a_hostile_name_in_a_file_never_places_its_store(tmp_path):
 
 
 def test_a_million_cases_are_refused_at_once_with_the_estimate(tmp_path, monkeypatch):
-    from studies import run as srun
+    from aeroshell.studies import run as srun
 
     s = _study(factors={"a": list(range(1000)), "b": list(range(1000))})
     with pytest.raises(ValueError, match="1,000,000 cases, more than the limit 100,000.*"

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import pandas as pd
 import pytest
-
-from studies import figures
-from studies import headlines as hl
+from aeroshell.studies import figures
+from aeroshell.studies import headlines as hl
 
 
 def _row(veh, v, dec, m, payload_t, feasible=True):

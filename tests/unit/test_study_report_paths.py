@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from studies import report
-from studies import study as st
-from studies.store import Store
+from aeroshell.studies import report
+from aeroshell.studies import study as st
+from aeroshell.studies.store import Store
 
 HOSTILE = ["../../escaped", "/tmp/aeroshell_abs_escape", "a\x00b", "\u00fc/..", "..", ".",
            "", "results", "report", "x" * 300, "\u202egnp.exe", "C:\\win", "sub/dir/y"]

@@ -1,11 +1,11 @@
-"""The lines ``aeroshell study`` ends with (studies.headlines.run_summary): the case counts,
-the best feasible design with a positive payload, and the ranges of another study's results."""
+"""The lines ``aeroshell study`` ends with (aeroshell.studies.headlines.run_summary): the case
+counts, the best feasible design with a positive payload, and the ranges of another study's
+results."""
 
 from __future__ import annotations
 
 import pytest
-
-from studies import headlines
+from aeroshell.studies import headlines
 
 pd = pytest.importorskip("pandas")
 

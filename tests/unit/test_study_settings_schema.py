@@ -6,9 +6,8 @@ from __future__ import annotations
 import re
 
 import pytest
-
-from studies import settings_schema as sch
-from studies import study as st
+from aeroshell.studies import settings_schema as sch
+from aeroshell.studies import study as st
 
 
 def _file(tmp_path, text):
@@ -80,8 +79,8 @@ def test_a_custom_evaluator_keeps_its_own_settings(tmp_path):
 def test_the_schema_covers_what_the_evaluators_read():
     """The schema's lists are those of the modules it describes (copied to stay free of
     numpy), and every setting studies/sizing_cases.py documents is in it."""
-    from sizing import ledger
-    from studies import dispersions, sizing_cases
+    from aeroshell.sizing import ledger
+    from aeroshell.studies import dispersions, sizing_cases
 
     assert set(sch.DECELERATORS) == set(sizing_cases.DECELERATORS)
     assert set(sch.VEHICLES) == set(sizing_cases.VEHICLES)

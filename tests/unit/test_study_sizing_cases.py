@@ -6,9 +6,8 @@ import math
 
 import numpy as np
 import pytest
-
-from studies import sizing_cases as sc
-from trajectory import decelerators as dc
+from aeroshell.studies import sizing_cases as sc
+from aeroshell.trajectory import decelerators as dc
 
 
 def _p(**kw):
@@ -105,8 +104,7 @@ def test_iad_mass_model_setting_reaches_the_ledger():
     from types import SimpleNamespace
 
     import pandas as pd
-
-    from sizing import ledger as lg
+    from aeroshell.sizing import ledger as lg
 
     p = _p(decelerator="iad30", entry_mass_t=40, iad_mass_model="paper-implied")
     assert p.sizing.iad_mass_model == "paper-implied"

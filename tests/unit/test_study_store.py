@@ -6,10 +6,9 @@ import sqlite3
 import warnings
 
 import pytest
-
-from studies import run as srun
-from studies import study as st
-from studies.store import Store
+from aeroshell.studies import run as srun
+from aeroshell.studies import study as st
+from aeroshell.studies.store import Store
 
 
 def _cases(n=3):
@@ -118,7 +117,7 @@ def test_every_part_of_the_definition_is_in_the_digest(tmp_path, change, phrase)
 
 
 def test_the_aeroshell_version_is_in_the_digest(tmp_path, monkeypatch):
-    from studies import store as sm
+    from aeroshell.studies import store as sm
 
     Store(tmp_path / "run", _echo_study().as_dict()).close()
     monkeypatch.setattr(sm, "aeroshell_version", lambda: "99.0")
@@ -148,7 +147,7 @@ def test_a_store_from_before_digests_is_resumed_with_a_warning(tmp_path):
     folder = tmp_path / "old"
     folder.mkdir()
     db = sqlite3.connect(folder / "results.sqlite")  # the layout written before digests
-    from studies.store import _SCHEMA
+    from aeroshell.studies.store import _SCHEMA
 
     db.executescript(_SCHEMA)
     db.execute("INSERT INTO study VALUES ('name', 'echo')")
@@ -225,7 +224,7 @@ def test_a_damaged_store_is_one_line_naming_the_file(tmp_path, how):
 def test_a_read_only_store_is_one_line_naming_the_file(tmp_path, monkeypatch):
     """A store the process may read but not write (a read-only file as a normal user; root
     ignores file modes, so the connection itself is opened read-only here)."""
-    from studies import store as sm
+    from aeroshell.studies import store as sm
 
     s = _echo_study()
     srun.run(s, tmp_path / "run", progress=False)

@@ -1,5 +1,6 @@
 """The compression ring of a tension cone: a free-body balance of the half ring, loaded by the
-shell's radial pull at the rim radius (geometry.tension_cone.ring_compression_per_pressure)."""
+shell's radial pull at the rim radius
+(aeroshell.geometry.tension_cone.ring_compression_per_pressure)."""
 
 from __future__ import annotations
 
@@ -7,9 +8,8 @@ import math
 
 import numpy as np
 import pytest
-
-from geometry import shapes
-from geometry import tension_cone as tc
+from aeroshell.geometry import shapes
+from aeroshell.geometry import tension_cone as tc
 
 
 def _half_ring_balance(m: tc.Meridian, n: int = 20_001) -> float:

@@ -6,9 +6,8 @@ import math
 
 import numpy as np
 import pytest
-
-from trajectory import aerodynamics, atmosphere, descent, heating, planet
-from trajectory.planet import G0
+from aeroshell.trajectory import aerodynamics, atmosphere, descent, heating, planet
+from aeroshell.trajectory.planet import G0
 
 ATM = atmosphere.exponential(0.02, 11.1e3, 210.0)
 HEAT = heating.sutton_graves(1.0)

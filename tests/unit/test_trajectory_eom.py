@@ -7,9 +7,8 @@ import math
 
 import numpy as np
 import pytest
-
-from trajectory import aerodynamics, atmosphere, eom, eom_tables, heating, planet, segment
-from trajectory.segment import Event, Thrust
+from aeroshell.trajectory import aerodynamics, atmosphere, eom, eom_tables, heating, planet, segment
+from aeroshell.trajectory.segment import Event, Thrust
 
 VACUUM = atmosphere.exponential(surface_density=1e-250, scale_height=11.1e3)
 HEAT = heating.sutton_graves(1.0)
@@ -168,7 +167,7 @@ def test_kernel_interpolation_of_the_hypersonic_limit_row():
 
 def test_batch_kernel_gives_the_single_runs_answers():
     """integrate_batch over several entry angles equals one integrate call per trajectory."""
-    from trajectory.eom_batch import integrate_batch
+    from aeroshell.trajectory.eom_batch import integrate_batch
 
     pl = planet.MARS
     atm = atmosphere.exponential(0.02, 11.1e3, 210.0)

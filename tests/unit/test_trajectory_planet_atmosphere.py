@@ -6,8 +6,7 @@ import math
 
 import numpy as np
 import pytest
-
-from trajectory import atmosphere, heating, planet
+from aeroshell.trajectory import atmosphere, heating, planet
 
 
 def test_mars_constants_and_surface_gravity():

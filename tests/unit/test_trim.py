@@ -1,4 +1,4 @@
-"""Trim angles, CG trim lines and moment transfer (aero.trim)."""
+"""Trim angles, CG trim lines and moment transfer (aeroshell.aero.trim)."""
 
 from __future__ import annotations
 
@@ -6,9 +6,8 @@ import math
 
 import numpy as np
 import pytest
-
-from aero import panel, table, trim
-from geometry import shapes
+from aeroshell.aero import panel, table, trim
+from aeroshell.geometry import shapes
 
 A_SC = math.radians(-19.3)
 

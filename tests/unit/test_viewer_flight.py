@@ -9,11 +9,10 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from aeroshell.viewer import flight, scene
 from scipy.spatial.transform import Rotation
 from synthetic_flight import synthetic_history
 from test_viewer_scene import _fake_view
-
-from viewer import flight, scene
 
 
 @pytest.fixture(scope="module")

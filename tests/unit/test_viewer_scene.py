@@ -8,10 +8,9 @@ import math
 import numpy as np
 import pytest
 import trimesh
-
-from viewer import _meshcat as mc
-from viewer import colours, scene
-from viewer.decimate import display_mesh
+from aeroshell.viewer import _meshcat as mc
+from aeroshell.viewer import colours, scene
+from aeroshell.viewer.decimate import display_mesh
 
 
 def _fake_view(trim: bool = True, label: str = "test body") -> scene.VehicleView:
@@ -166,7 +165,7 @@ def test_attitude_playback_animates_body_and_forces():
 
 
 def test_write_html_from_meshes_with_labels(tmp_path):
-    from geometry import shapes
+    from aeroshell.geometry import shapes
 
     cone = shapes.pathfinder_like(10.0).build(max_edge=0.8)
     out = tmp_path / "demo" / "vehicles.html"

@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import trimesh
-
-from viewer import scene
+from aeroshell.viewer import scene
 
 
 @pytest.fixture(scope="module")
