@@ -151,7 +151,8 @@ class HeatingOptions:
         validate.choice("regime", self.regime, REGIMES)
         validate.choice("edge", self.edge, EDGE_MODELS)
         if not isinstance(self.gas, Gas):
-            raise ValueError(f"gas must be an aeroshell.aero.flow.Gas, got {type(self.gas).__name__}")
+            raise ValueError("gas must be an aeroshell.aero.flow.Gas, "
+                             f"got {type(self.gas).__name__}")
         if self.gamma_eff is not None:
             validate.in_range("gamma_eff", self.gamma_eff, 1.0, 5.0 / 3.0, low_open=True)
         validate.in_range("temperature", self.temperature, 50.0, 1000.0, "K")

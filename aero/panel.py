@@ -251,7 +251,8 @@ def sweep(
     mv = np.array([flow.check_mach(x) for x in mv])
     ref = reference_of(mesh) if reference is None else reference
     if not isinstance(ref, Reference):
-        raise ValueError(f"reference must be an aeroshell.aero.panel.Reference, got {type(ref).__name__}")
+        raise ValueError("reference must be an aeroshell.aero.panel.Reference, "
+                         f"got {type(ref).__name__}")
     prep = _prepared(mesh)
 
     bb, aa = np.meshgrid(b, a, indexing="ij")  # direction d = ib * na + ia

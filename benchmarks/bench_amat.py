@@ -102,7 +102,8 @@ def aeroshell_side(runs: int, cd: dict) -> dict | None:
     try:
         from aeroshell.trajectory.fly import fly_ballistic
     except ImportError as exc:
-        print(f"aeroshell side: pending (aeroshell.trajectory.fly.fly_ballistic is not available: {exc})")
+        print("aeroshell side: pending (aeroshell.trajectory.fly.fly_ballistic is not available: "
+              f"{exc})")
         return None
     import numpy as np
     from aeroshell.trajectory import planet

@@ -311,7 +311,8 @@ def _data(name_or_path: str) -> dict:
         if name_or_path not in valid:
             raise ValueError(f"unknown study {name_or_path!r}; built-in studies: "
                              f"{', '.join(valid)} (or give a .toml file)")
-        text = (resources.files("aeroshell.studies") / "builtin" / f"{name_or_path}.toml").read_text()
+        builtin = resources.files("aeroshell.studies") / "builtin"
+        text = (builtin / f"{name_or_path}.toml").read_text()
     from aeroshell.geometry.schema import read_toml
 
     return read_toml(text, f"study {str(name_or_path)!r}")  # a syntax error or deep nesting

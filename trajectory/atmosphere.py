@@ -234,7 +234,8 @@ def pathfinder(datum: str = "sphere") -> Atmosphere:
 def pathfinder_data() -> np.ndarray:
     """The raw table ``trajectory/data/pathfinder_atmosphere.dat`` (701 x 13, units of its
     header: s, km, km, deg, deg, kg/m^3 ..., Pa, K ..., g/mol)."""
-    text = (resources.files("aeroshell.trajectory") / "data" / "pathfinder_atmosphere.dat").read_text()
+    data = resources.files("aeroshell.trajectory") / "data"
+    text = (data / "pathfinder_atmosphere.dat").read_text()
     rows = [line.split() for line in text.splitlines() if line.strip() and line[0] != "#"]
     return np.array(rows, dtype=float)
 

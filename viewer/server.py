@@ -97,7 +97,8 @@ class LiveServer:
         self.socket_dir = tempfile.mkdtemp(prefix="aeroshell-viewer-")
         self._socket = None
         self.process = subprocess.Popen(
-            [sys.executable, "-u", "-m", "aeroshell.viewer.server", "--port", str(self.requested_port),
+            [sys.executable, "-u", "-m", "aeroshell.viewer.server",
+             "--port", str(self.requested_port),
              "--attempts", str(attempts), "--parent", str(os.getpid()),
              "--socket-dir", self.socket_dir],
             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, stdin=subprocess.PIPE,

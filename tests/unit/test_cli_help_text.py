@@ -106,9 +106,11 @@ def test_no_sphinx_markup_in_help(name, parser):
 
 
 def test_markup_removal_keeps_flag_tables_aligned():
-    text = "``--alpha``         angles\n``-o/--output``     the table; see :mod:`aeroshell.aero.flow`\n"
+    text = ("``--alpha``         angles\n"
+            "``-o/--output``     the table; see :mod:`aeroshell.aero.flow`\n")
     out = cli.plain_text(text)
-    assert out == "--alpha             angles\n-o/--output         the table; see aeroshell.aero.flow\n"
+    assert out == ("--alpha             angles\n"
+                   "-o/--output         the table; see aeroshell.aero.flow\n")
 
 
 @pytest.mark.parametrize("command", ["aero", "calibrate", "fly", "size", "study", "demo",

@@ -14,7 +14,12 @@ from aeroshell import cli
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 HEAVY = ("numpy", "trimesh", "numba", "pandas", "meshcat", "scipy", "shapely", "matplotlib",
-         "viewer", "aero", "aeroshell.geometry.mesh")
+         "aeroshell.viewer", "aeroshell.aero", "aeroshell.geometry.mesh")
+
+
+def _under(module: str, names) -> bool:
+    """``module`` is one of ``names`` or a submodule of one."""
+    return any(module == n or module.startswith(n + ".") for n in names)
 
 _SNIPPET = r"""
 import json, sys
@@ -39,7 +44,7 @@ def _modules_after_help(args):
 @pytest.mark.parametrize("command", [None, *cli.COMMANDS])
 def test_help_imports_no_heavy_library(command):
     loaded = _modules_after_help([] if command is None else [command])
-    heavy = sorted(m for m in loaded if m.split(".")[0] in HEAVY or m in HEAVY)
+    heavy = sorted(m for m in loaded if _under(m, HEAVY))
     assert heavy == [], f"aeroshell {command or ''} --help imported {heavy}"
 
 
@@ -78,7 +83,7 @@ print(json.dumps([rc, sorted(m for m in sys.modules)]), file=sys.stderr)
     rc, loaded = json.loads(r.stderr.strip().splitlines()[-1])
     assert rc == 0
     assert "aeroshell.geometry.mesh" in loaded  # it did the work
-    viewer = sorted(m for m in loaded if m.split(".")[0] in ("viewer", "meshcat"))
+    viewer = sorted(m for m in loaded if _under(m, ("aeroshell.viewer", "meshcat")))
     assert viewer == []
 
 
@@ -92,7 +97,7 @@ print(json.dumps([rc, sorted(m for m in sys.modules)]), file=sys.stderr)
 
 #: What a command that does not build, load, draw or show a mesh must not import (trimesh
 #: and its scipy.spatial, shapely, rtree and networkx; the plotting and viewer libraries).
-MESHLESS = ("trimesh", "shapely", "rtree", "networkx", "matplotlib", "meshcat", "viewer",
+MESHLESS = ("trimesh", "shapely", "rtree", "networkx", "matplotlib", "meshcat", "aeroshell.viewer",
             "scipy.interpolate")
 
 
@@ -105,7 +110,7 @@ def test_flying_and_sizing_import_no_mesh_library(argv):
                        env=env, cwd=ROOT, timeout=600)
     rc, loaded = json.loads(r.stderr.strip().splitlines()[-1])
     assert rc == 0, r.stderr[-2000:]
-    heavy = sorted(m for m in loaded if m.split(".")[0] in MESHLESS or m in MESHLESS)
+    heavy = sorted(m for m in loaded if _under(m, MESHLESS))
     assert heavy == [], f"aeroshell {' '.join(argv)} imported {heavy}"
     if argv[0] == "fly":  # pymoo's duplicate elimination needs scipy.spatial; flying does not
         assert "scipy.spatial" not in loaded
