@@ -89,7 +89,10 @@ class LiveServer:
         self.requested_port = validate.integer("port", port, 1, 65535)
         attempts = PORT_ATTEMPTS if fallback else 1
         env = dict(os.environ)
-        root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+        # the folder that holds the aeroshell package (a checkout's root, or site-packages):
+        # not this file's grandparent, which in a wheel is the aeroshell package itself
+        top = sys.modules[__package__.partition(".")[0]]
+        root = os.path.dirname(os.path.dirname(os.path.abspath(top.__file__)))
         env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
         env["PYTHONWARNINGS"] = "ignore"
         self._secret = secrets.token_bytes(32)
