@@ -207,7 +207,16 @@ def test_every_package_folder_is_listed_in_pyproject():
     for top in ("aeroshell", *FLOORS):
         for init in (ROOT / top).rglob("__init__.py"):
             found.add(_module_name(init))
-    assert found == listed
+    data = listed - found  # the data folders: listed so that setuptools ships them
+    assert found <= listed
+    for name in data:
+        parts = name.split(".")
+        folder = ROOT.joinpath(*(parts[1:] if parts[1] in FLOORS else parts))
+        assert folder.is_dir() and not list(folder.glob("*.py")), name
+    package_data = tool["package-data"]
+    for name in data:  # each one's files are package data of its parent
+        parent, _, leaf = name.rpartition(".")
+        assert any(g.startswith(leaf + "/") for g in package_data.get(parent, [])), name
 
 
 # ---- no import circles ---------------------------------------------------------------------
