@@ -14,7 +14,12 @@ from aeroshell import cli
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 HEAVY = ("numpy", "trimesh", "numba", "pandas", "meshcat", "scipy", "shapely", "matplotlib",
-         "viewer", "aero", "geometry.mesh")
+         "aeroshell.viewer", "aeroshell.aero", "aeroshell.geometry.mesh")
+
+
+def _under(module: str, names) -> bool:
+    """``module`` is one of ``names`` or a submodule of one."""
+    return any(module == n or module.startswith(n + ".") for n in names)
 
 _SNIPPET = r"""
 import json, sys
@@ -39,16 +44,17 @@ def _modules_after_help(args):
 @pytest.mark.parametrize("command", [None, *cli.COMMANDS])
 def test_help_imports_no_heavy_library(command):
     loaded = _modules_after_help([] if command is None else [command])
-    heavy = sorted(m for m in loaded if m.split(".")[0] in HEAVY or m in HEAVY)
+    heavy = sorted(m for m in loaded if _under(m, HEAVY))
     assert heavy == [], f"aeroshell {command or ''} --help imported {heavy}"
 
 
 def test_help_defaults_mirror_the_library():
-    from aero import flow
+    from aeroshell.aero import flow
+    from aeroshell.geometry import shapes
+    from aeroshell.viewer import scene, server
+
     from aeroshell import cases
     from aeroshell.commands import _defaults as d
-    from geometry import shapes
-    from viewer import scene, server
 
     assert d.MODELS == flow.MODELS
     assert (d.GAS_GAMMA, d.GAS_NAME) == (flow.Gas().gamma, flow.Gas().name)
@@ -76,8 +82,8 @@ print(json.dumps([rc, sorted(m for m in sys.modules)]), file=sys.stderr)
                        cwd=ROOT, timeout=300)
     rc, loaded = json.loads(r.stderr.strip().splitlines()[-1])
     assert rc == 0
-    assert "geometry.mesh" in loaded  # it did the work
-    viewer = sorted(m for m in loaded if m.split(".")[0] in ("viewer", "meshcat"))
+    assert "aeroshell.geometry.mesh" in loaded  # it did the work
+    viewer = sorted(m for m in loaded if _under(m, ("aeroshell.viewer", "meshcat")))
     assert viewer == []
 
 
@@ -91,7 +97,7 @@ print(json.dumps([rc, sorted(m for m in sys.modules)]), file=sys.stderr)
 
 #: What a command that does not build, load, draw or show a mesh must not import (trimesh
 #: and its scipy.spatial, shapely, rtree and networkx; the plotting and viewer libraries).
-MESHLESS = ("trimesh", "shapely", "rtree", "networkx", "matplotlib", "meshcat", "viewer",
+MESHLESS = ("trimesh", "shapely", "rtree", "networkx", "matplotlib", "meshcat", "aeroshell.viewer",
             "scipy.interpolate")
 
 
@@ -104,7 +110,7 @@ def test_flying_and_sizing_import_no_mesh_library(argv):
                        env=env, cwd=ROOT, timeout=600)
     rc, loaded = json.loads(r.stderr.strip().splitlines()[-1])
     assert rc == 0, r.stderr[-2000:]
-    heavy = sorted(m for m in loaded if m.split(".")[0] in MESHLESS or m in MESHLESS)
+    heavy = sorted(m for m in loaded if _under(m, MESHLESS))
     assert heavy == [], f"aeroshell {' '.join(argv)} imported {heavy}"
     if argv[0] == "fly":  # pymoo's duplicate elimination needs scipy.spatial; flying does not
         assert "scipy.spatial" not in loaded
