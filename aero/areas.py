@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from aeroshell.aero import flow, occlusion, panel
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 
 @dataclass(frozen=True)

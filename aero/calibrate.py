@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from aeroshell.aero import panel
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Below this freestream Mach number the hypersonic models warn (:class:`HypersonicWarning`).
 MACH_WARN = 5.0

@@ -36,7 +36,7 @@ import numpy as np
 from aeroshell.aero import flow
 from aeroshell.aero import heating_kernels as hk
 from aeroshell.aero.flow import Gas
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Sutton-Graves constant for Mars (CO2) (kg^0.5/m): Sutton & Graves, NASA TR R-376 (1971).
 K_SUTTON_GRAVES_MARS = 1.9027e-4

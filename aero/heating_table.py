@@ -25,7 +25,7 @@ import pandas as pd
 from aeroshell.aero import flow
 from aeroshell.aero import heating as ht
 from aeroshell.aero import heating_kernels as hk
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Columns of :attr:`HeatingDatabase.frame`.
 COLUMNS = ("density", "velocity", "alpha_deg", "q_stagnation", "q_peak", "q_radiative",

@@ -1,5 +1,10 @@
 """Numba kernels of the panel solver: arrays and floats only, nothing from the project.
 
+Imported as ``aeroshell.aero.kernels`` (one import root). numba's on-disk cache keys a
+kernel by its source file's time stamp and records the module's name: a cache written when
+this module was the top-level ``aero.kernels`` is refused because this file changed with the
+rename (a file left untouched would have reloaded the old entries under the old name).
+
 Notation (all arrays C-contiguous float64 unless said otherwise)
 
 ``nt`` (3, F)

@@ -54,7 +54,7 @@ import numpy as np
 from aeroshell.aero import flow, kernels
 from aeroshell.aero.flow import Gas
 from aeroshell.aero.occlusion import _check_mesh, _occlusion_rows, _prepared, occluded_faces
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Keys of :func:`coefficients` (and columns of an :class:`aeroshell.aero.table.AeroTable` after the
 #: condition columns).

@@ -22,7 +22,7 @@ import pandas as pd
 from aeroshell.aero import flow, occlusion, panel
 from aeroshell.aero.flow import Gas
 from aeroshell.aero.panel import COEFFICIENTS, Reference
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Columns of :attr:`AeroTable.frame`, in order.
 COLUMNS = ("alpha_deg", "beta_deg", "mach") + COEFFICIENTS

@@ -36,7 +36,7 @@ from aeroshell.aero.trim_coefficients import (
     moments_about,
 )
 from aeroshell.aero.trim_line import TrimLine, _inside_intervals, trim_line  # noqa: F401 - tests check it
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 __all__ = [
     "DEFAULT_RANGE",

@@ -1,14 +1,14 @@
 """aeroshell: conceptual design of Mars entry vehicles.
 
-One import root: the floors live in the repository's top-level folders (``geometry/``,
-``aero/``, ``trajectory/``, ``sizing/``, ``studies/``, ``viewer/``) and are imported as
-``aeroshell.geometry``, ``aeroshell.aero``, ... A wheel installs them inside this package
-(pyproject's ``package-dir`` mapping); an editable install maps them with setuptools'
-finder. In a plain source checkout (the repository root on ``sys.path``) the floors sit
-beside this folder, not in it; :class:`_SourceFloors` then maps exactly the names
+One import root: the floors live in the repository's top-level folders (``checks/``,
+``geometry/``, ``aero/``, ``trajectory/``, ``sizing/``, ``studies/``, ``viewer/``) and are
+imported as ``aeroshell.checks``, ``aeroshell.geometry``, ... A wheel installs them inside
+this package (pyproject's ``package-dir`` mapping); an editable install maps them with
+setuptools' finder. In a plain source checkout (the repository root on ``sys.path``) the
+floors sit beside this folder, not in it; :class:`_SourceFloors` then maps exactly the names
 ``aeroshell.<floor>`` onto ``<root>/<floor>`` (nothing else of the root, so no folder is
-importable under two names), and each floor's ``__init__`` refuses to be imported under
-its bare top-level name.
+importable under two names), and each floor's ``__init__`` refuses to be imported under its
+bare top-level name.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import sys
 from pathlib import Path
 
 #: The floors, bottom up (imports flow one way: tests/unit/test_import_rules.py).
-FLOORS = ("geometry", "aero", "trajectory", "sizing", "studies", "viewer")
+FLOORS = ("checks", "geometry", "aero", "trajectory", "sizing", "studies", "viewer")
 
 _HERE = Path(__file__).resolve().parent
 
@@ -26,7 +26,7 @@ _HERE = Path(__file__).resolve().parent
 class _SourceFloors:
     """Meta-path finder for a source checkout: ``aeroshell.<floor>`` -> ``<root>/<floor>``.
 
-    Only the six floor names are claimed; their submodules are then found by the ordinary
+    Only the floor names are claimed; their submodules are then found by the ordinary
     path finder through the floor's ``__path__``.
     """
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from aeroshell.geometry.schema import Setting, Table, check_tree, read_toml
+from aeroshell.checks.schema import Setting, Table, check_tree, read_toml
 from aeroshell.sizing import case_schema as ssch
 from aeroshell.trajectory import flight_schema as fsch
 

@@ -7,7 +7,8 @@ from importlib import resources
 from pathlib import Path
 
 from aeroshell import case_schema
-from aeroshell.geometry import schema, shapes
+from aeroshell.checks import schema
+from aeroshell.geometry import shapes
 
 #: Shape types a case may name, and how to make them from the TOML parameters.
 SHAPE_TYPES = {

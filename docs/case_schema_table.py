@@ -15,7 +15,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from aeroshell.geometry.schema import Setting, Table, Tables  # noqa: E402
+from aeroshell.checks.schema import Setting, Table, Tables  # noqa: E402
 from aeroshell.sizing import case_schema as scs  # noqa: E402
 from aeroshell.trajectory import flight_schema as fsch  # noqa: E402
 

@@ -10,7 +10,8 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from aeroshell.geometry import profiles, validate
+from aeroshell.checks import validate
+from aeroshell.geometry import profiles
 from aeroshell.geometry._lazy import trimesh
 from aeroshell.geometry.mesh import from_profile, sections_for
 from aeroshell.geometry.shape_base import _dimension, _edge, _fields

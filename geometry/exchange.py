@@ -12,7 +12,7 @@ import os
 from pathlib import Path
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 from aeroshell.geometry._lazy import trimesh
 from aeroshell.geometry.files import atomic_path
 from aeroshell.geometry.properties import default_reference, problems

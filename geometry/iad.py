@@ -12,7 +12,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from aeroshell.geometry import profiles, validate
+from aeroshell.checks import validate
+from aeroshell.geometry import profiles
 from aeroshell.geometry import tension_cone as tc
 from aeroshell.geometry._lazy import trimesh
 from aeroshell.geometry.ellipsled import Ellipsled

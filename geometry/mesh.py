@@ -24,7 +24,7 @@ import os
 from collections.abc import Sequence
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 from aeroshell.geometry._lazy import trimesh
 
 # aeroshell.geometry.exchange and aeroshell.geometry.properties: re-exported, importable from here

@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 __all__ = ["MIN_RELATIVE_LENGTH", "SIZE_RANGE"]
 

@@ -19,7 +19,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from aeroshell.geometry import profiles, validate
+from aeroshell.checks import validate
+from aeroshell.geometry import profiles
 from aeroshell.geometry._lazy import trimesh
 
 # The shapes and their constants (ellipsled, iad, shape_base, sphere_cone): re-exported,

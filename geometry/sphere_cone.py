@@ -11,7 +11,8 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from aeroshell.geometry import profiles, validate
+from aeroshell.checks import validate
+from aeroshell.geometry import profiles
 from aeroshell.geometry._lazy import trimesh
 from aeroshell.geometry.mesh import from_profile, sections_for
 from aeroshell.geometry.profiles import Segment

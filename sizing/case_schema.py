@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from aeroshell.geometry.schema import Setting, Table, Tables, check_tree, check_value, short
+from aeroshell.checks.schema import Setting, Table, Tables, check_tree, check_value, short
 from aeroshell.trajectory import flight_schema as fsch
 
 #: :data:`aeroshell.sizing.scale_factors.K_SOURCES` and

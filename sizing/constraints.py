@@ -24,7 +24,7 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: The built-in crew limit curve (see the file's header for its provenance).
 CREW_LIMIT_FILE = "crew_gx_limit.csv"

@@ -25,7 +25,7 @@ from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 
 @dataclass(frozen=True)

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from aeroshell.geometry import schema, validate
+from aeroshell.checks import schema, validate
 from aeroshell.sizing import case_schema
 from aeroshell.sizing import constraints as cs
 from aeroshell.sizing import ledger as lg

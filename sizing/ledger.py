@@ -40,7 +40,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 from aeroshell.sizing import mass_models as mm
 
 #: Table rows in the paper's order (Table 6; Table 4 folds propulsion into other systems).

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Earth's standard gravity used by the paper (its nomenclature: 9.806 m/s²).
 G0 = 9.806

@@ -22,7 +22,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 from aeroshell.sizing import executors as ex
 
 #: The objective given to pymoo for a failed or non-finite evaluation (minimised: large).

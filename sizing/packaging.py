@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Paper Table 2: entry mass (t) -> packaging density (kg/m³) of (sphere-cone, ellipsled).
 PAPER_TABLE2 = {

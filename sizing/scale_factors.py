@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: The paper's areas (m², section III.C.2).
 PAPER = {

@@ -32,7 +32,7 @@ import json
 import math
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Dispersion settings and their defaults (1-sigma; relative unless the name has a unit).
 SIGMAS = {"fpa_sigma_deg": 0.14 / 3.0, "speed_sigma": 0.001, "atmosphere_sigma": 1.0,

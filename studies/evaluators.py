@@ -66,7 +66,7 @@ def packaging(case) -> dict:
         ``packaging_density`` (kg/m³), ``volume`` (m³), ``ballistic_coefficient`` (kg/m²),
         ``CD``, ``LD`` and ``reference_area`` (m²) at the trim angle.
     """
-    from aeroshell.geometry import validate
+    from aeroshell.checks import validate
     from aeroshell.sizing import packaging as pk
 
     s = case.settings
@@ -173,7 +173,7 @@ def size(case) -> dict:
     problem = sizing_cases.problem(s)
     if offset is None:
         return _best_of_restarts(problem, case.seed, restarts)
-    from aeroshell.geometry import validate
+    from aeroshell.checks import validate
 
     offset = validate.in_range("fpa_offset_deg", offset, -5.0, 5.0, "deg")
     nominal = _nominal_optimum(json.dumps(s, sort_keys=True, default=str))  # once per worker
@@ -241,7 +241,7 @@ def _violation(res) -> float:
 def _best_of_restarts(problem, seed: int, restarts) -> dict:
     """:func:`summarise` of the best of ``restarts`` GA runs (seeds: ``seed``, then spawned)."""
     import numpy as np
-    from aeroshell.geometry import validate
+    from aeroshell.checks import validate
     from aeroshell.sizing import flight_sizing as fs
 
     n = validate.integer("restarts", restarts, 1, 20)

@@ -27,7 +27,7 @@ import os
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 from aeroshell.sizing import executors as _sx
 
 #: The Dask configuration every LocalCluster is started with.

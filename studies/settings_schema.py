@@ -19,7 +19,7 @@ Work estimate (:func:`flights_per_case`): the number of trajectory integrations 
 costs, for the up-front work limit of :func:`aeroshell.studies.study.check_limits`.
 
 The generic part (:class:`Setting`, the range text, "did you mean", the check of one value)
-is :mod:`aeroshell.geometry.schema`, shared with the case files. Standard library only (``aeroshell
+is :mod:`aeroshell.checks.schema`, shared with the case files. Standard library only (``aeroshell
 study`` validates a file without loading numpy).
 """
 
@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 
-from aeroshell.geometry.schema import Setting, check_value, is_number, suggestion
+from aeroshell.checks.schema import Setting, check_value, is_number, suggestion
 
 __all__ = ["SCHEMAS", "Setting", "check_table", "check_value", "flights_per_case",
            "suggestion"]

@@ -54,7 +54,7 @@ import math
 from importlib import resources
 from pathlib import Path
 
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: The vehicles of the paper's trades and their case files.
 VEHICLES = {"sphere_cone_10m": "paper_blunt", "ellipsled_10x30": "paper_slender"}

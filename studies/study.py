@@ -270,7 +270,7 @@ def check_limits(study: Study, where: str | None = None) -> None:
     flights (:func:`estimated_flights`) than ``AEROSHELL_MAX_STUDY_FLIGHTS`` (default
     :data:`DEFAULT_MAX_STUDY_FLIGHTS`). ``where`` starts the message (default ``study
     NAME``)."""
-    from aeroshell.geometry import validate
+    from aeroshell.checks import validate
 
     where = f"study {study.name!r}" if where is None else where
     n = study.n_cases
@@ -313,7 +313,7 @@ def _data(name_or_path: str) -> dict:
                              f"{', '.join(valid)} (or give a .toml file)")
         builtin = resources.files("aeroshell.studies") / "builtin"
         text = (builtin / f"{name_or_path}.toml").read_text()
-    from aeroshell.geometry.schema import read_toml
+    from aeroshell.checks.schema import read_toml
 
     return read_toml(text, f"study {str(name_or_path)!r}")  # a syntax error or deep nesting
 
@@ -364,7 +364,7 @@ def load(name_or_path: str, quick: bool = False, reading: str | None = None) -> 
                          f"{suggestion(unknown[0], _KEYS) if len(unknown) == 1 else ''}; "
                          f"valid keys: {', '.join(sorted(_KEYS))}")
     if not isinstance(data.get("description", ""), str):
-        from aeroshell.geometry.schema import short
+        from aeroshell.checks.schema import short
 
         raise ValueError(f"{where} description must be a string, got "
                          f"{short(data['description'])}")

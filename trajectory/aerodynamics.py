@@ -13,7 +13,7 @@ import math
 import warnings
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 from aeroshell.trajectory.segment import AeroArrays
 
 

@@ -29,7 +29,7 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Universal gas constant (J/mol/K) and Avogadro's number (1/mol), CODATA 2018.
 R_UNIVERSAL = 8.314462618

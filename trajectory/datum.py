@@ -42,7 +42,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 from aeroshell.trajectory.planet import MARS, Planet
 
 #: The MOLA areoid's mean equatorial radius (m): Smith et al. (2001), J. Geophys. Res.

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from importlib import resources
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 from aeroshell.trajectory.segment import AeroArrays
 
 #: Viking DGB qualification box: Mach and dynamic pressure (Pa) at deployment (the paper).

@@ -23,7 +23,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 from aeroshell.trajectory import segment
 from aeroshell.trajectory.planet import G0
 from aeroshell.trajectory.segment import Event, Thrust

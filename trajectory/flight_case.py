@@ -13,7 +13,8 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-from aeroshell.geometry import schema, shapes, validate
+from aeroshell.checks import schema, validate
+from aeroshell.geometry import shapes
 from aeroshell.trajectory import (
     aerodynamics,
     atmosphere,

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from aeroshell.geometry.schema import Setting, Table, check_tree
+from aeroshell.checks.schema import Setting, Table, check_tree
 
 #: The geometry's own size range (aeroshell.geometry.shape_base.SIZE_RANGE, 1 mm to 10 km).
 LENGTH = Setting("number", 1e-3, 1e4, unit="m")

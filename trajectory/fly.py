@@ -18,7 +18,7 @@ import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 from aeroshell.trajectory import atmosphere as atm_mod
 from aeroshell.trajectory import datum as datum_mod
 from aeroshell.trajectory import descent as descent_mod

@@ -20,7 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Below this density (kg/m^3) the heat flux is zero.
 RHO_MIN = 1e-14

@@ -27,7 +27,7 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Standard gravity (m/s^2), for Earth g and specific impulse (BIPM SI brochure).
 G0 = 9.80665

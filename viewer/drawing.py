@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 from aeroshell.viewer import _meshcat as mc
 from aeroshell.viewer import colours
 from aeroshell.viewer import primitives as prim

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 __all__ = [
     "COLUMNS",

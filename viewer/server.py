@@ -47,7 +47,7 @@ import sys
 import tempfile
 import time
 
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 __all__ = ["LiveServer", "PortInUseError", "DEFAULT_PORT", "LOOPBACK"]
 

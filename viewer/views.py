@@ -15,7 +15,7 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 __all__ = [
     "ALPHA_RANGE_DEG",

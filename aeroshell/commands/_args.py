@@ -15,7 +15,7 @@ import math
 import os
 import sys
 
-from aeroshell.geometry import validate
+from aeroshell.checks import validate
 
 #: Most values one list or range option may expand to.
 MAX_VALUES = 100_000
@@ -195,7 +195,7 @@ def _default(o: object):
 def alpha_deg_or_trim(text: str | None, vehicle, missing: str = "give --alpha (deg)") -> float:
     """The angle of attack (deg) from ``--alpha`` or, without it, a built-in vehicle's design
     trim angle; ``ValueError(missing)`` when there is neither. Valid range [-180, 180] deg."""
-    from aeroshell.geometry import validate
+    from aeroshell.checks import validate
 
     if text is None:
         if vehicle is None or vehicle.alpha_trim_deg is None:
@@ -278,7 +278,8 @@ def resolve_mesh(text: str, max_edge: float | None = None):
     from pathlib import Path
 
     from aeroshell import cases
-    from aeroshell.geometry import exchange, shapes, validate
+    from aeroshell.checks import validate
+    from aeroshell.geometry import exchange, shapes
 
     p = Path(path_text(text, "MESH"))
     if p.exists():

@@ -76,8 +76,8 @@ def add_parser(subparsers) -> None:
 
 
 def run(args) -> int:
+    from aeroshell.checks import validate
     from aeroshell.commands._outputs import plan_outputs
-    from aeroshell.geometry import validate
 
     # every option is checked before any mesh is loaded or built
     alpha = _args.floats(args.alpha, "--alpha")

@@ -36,7 +36,7 @@ def add_parser(subparsers) -> None:
 
 
 def run(args) -> int:
-    from aeroshell.geometry import validate
+    from aeroshell.checks import validate
 
     if args.alpha is not None:
         validate.in_range("--alpha", _args.one_float(args.alpha, "--alpha", "deg"),

@@ -95,8 +95,9 @@ def _apply_sets(shape, sets: list[str]):
 
 
 def run(args) -> int:
+    from aeroshell.checks import validate
     from aeroshell.commands._outputs import plan_outputs
-    from aeroshell.geometry import exchange, shapes, validate
+    from aeroshell.geometry import exchange, shapes
 
     validate.in_range("--alpha", args.alpha, -180.0, 180.0, "deg")
     validate.in_range("--target-ld", args.target_ld, -5.0, 5.0)

@@ -51,9 +51,9 @@ def run(args) -> int:
     import json
     from dataclasses import replace
 
+    from aeroshell.checks import validate
     from aeroshell.commands import _args
     from aeroshell.commands._outputs import plan_outputs
-    from aeroshell.geometry import validate
 
     # every option is checked, and the outputs planned, before the flight
     case = _args.path_text(args.case, "CASE")

@@ -123,7 +123,7 @@ def options_from(args):
     """:class:`aeroshell.aero.heating.HeatingOptions` from the parsed flags (validated)."""
     from aeroshell.aero.flow import Gas
     from aeroshell.aero.heating import HeatingOptions
-    from aeroshell.geometry import validate
+    from aeroshell.checks import validate
 
     validate.choice("--regime", args.regime, REGIMES)
     validate.choice("--edge", args.edge, EDGE_MODELS)
@@ -145,7 +145,7 @@ def options_from(args):
 def heat_condition(density, velocity) -> None:
     """``--density`` (kg/m^3) and ``--velocity`` (m/s), when given, within the physical ranges
     of the heating relations (:data:`HEAT_DENSITY_RANGE`, :data:`HEAT_VELOCITY_RANGE`)."""
-    from aeroshell.geometry import validate
+    from aeroshell.checks import validate
 
     if density is not None:
         validate.in_range("--density", density, *HEAT_DENSITY_RANGE, "kg/m^3")
@@ -200,9 +200,9 @@ def _num(v) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from aeroshell.checks import validate
     from aeroshell.commands import _args
     from aeroshell.commands._outputs import plan_outputs
-    from aeroshell.geometry import validate
 
     # every option is checked, and the database file planned, before any mesh is built
     opt = options_from(args)

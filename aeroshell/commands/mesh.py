@@ -119,7 +119,7 @@ def _named(kind: str, make):
 
 def _check_numbers(args: argparse.Namespace) -> None:
     """Every numeric option finite (also the ones this kind does not use)."""
-    from aeroshell.geometry import validate
+    from aeroshell.checks import validate
 
     for dest, value in vars(args).items():
         if isinstance(value, float):
@@ -166,15 +166,16 @@ def shape_from_args(args: argparse.Namespace):
 
 
 def _scale(value: float) -> float:
-    from aeroshell.geometry import validate
+    from aeroshell.checks import validate
 
     return validate.in_range("--scale", value, 1e-6, 1e6)
 
 
 def run(args: argparse.Namespace) -> int:
+    from aeroshell.checks import validate
     from aeroshell.commands import _args
     from aeroshell.commands._outputs import plan_outputs
-    from aeroshell.geometry import exchange, properties, shapes, validate
+    from aeroshell.geometry import exchange, properties, shapes
 
     scale = _scale(args.scale)
     edge = _args.max_edge(args.max_edge)

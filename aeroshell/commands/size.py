@@ -53,9 +53,9 @@ def run(args) -> int:
     import json
     import sys
 
+    from aeroshell.checks import validate
     from aeroshell.commands import _args
     from aeroshell.commands._outputs import plan_outputs
-    from aeroshell.geometry import validate
 
     # every option is checked, and the output folder planned, before the case is loaded
     case = _args.path_text(args.case, "CASE")

@@ -78,9 +78,9 @@ def _scheduler(text: str | None) -> str | None:
 def run(args) -> int:
     from pathlib import Path
 
+    from aeroshell.checks import validate
     from aeroshell.commands import _args
     from aeroshell.commands._outputs import plan_outputs
-    from aeroshell.geometry import validate
 
     # every option is checked, and the study folder planned, before anything starts
     name = _args.path_text(args.study, "STUDY")

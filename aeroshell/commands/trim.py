@@ -49,8 +49,8 @@ def add_parser(subparsers) -> None:
 
 
 def run(args) -> int:
+    from aeroshell.checks import validate
     from aeroshell.commands._outputs import plan_outputs
-    from aeroshell.geometry import validate
 
     if args.alpha is not None and args.cg is not None:
         raise ValueError("give either --alpha (trim line) or --cg (trim angles), not both")

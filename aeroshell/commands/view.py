@@ -108,8 +108,8 @@ def _alphas(args, vehicles) -> list[float]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from aeroshell.checks import validate
     from aeroshell.commands._outputs import plan_outputs
-    from aeroshell.geometry import validate
 
     # Check the cheap inputs before any mesh is built or analysed.
     beta = _args.one_float(args.beta, "--beta", "deg")
@@ -185,7 +185,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _playback(args) -> float:
     """``--playback`` (s), checked; only with ``--trajectory``."""
-    from aeroshell.geometry import validate
+    from aeroshell.checks import validate
 
     if args.playback is None:
         return PLAYBACK_S
@@ -199,8 +199,8 @@ def _playback(args) -> float:
 def _heat_options(args) -> None:
     """``--velocity``, ``--density`` and ``--regime`` checked; the first two only with
     ``--heat``."""
+    from aeroshell.checks import validate
     from aeroshell.commands.heat import EDGE_MODELS, REGIMES, heat_condition
-    from aeroshell.geometry import validate
 
     _args.condition(args.density, args.velocity)
     heat_condition(args.density, args.velocity)

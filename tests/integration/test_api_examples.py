@@ -24,7 +24,7 @@ def test_page_has_examples_for_every_floor():
     blocks = _blocks()
     assert len(blocks) >= 15
     for floor in ("geometry", "aero", "trajectory", "sizing", "studies"):
-        assert f"(`{floor}`)" in text and any(f"from {floor}" in b for b in blocks), floor
+        assert f"(`{floor}`)" in text and any(f"from aeroshell.{floor}" in b for b in blocks), floor
 
 
 def test_examples_print_what_the_page_shows(tmp_path, monkeypatch):

@@ -9,7 +9,7 @@ import tomllib
 from pathlib import Path
 
 import pytest
-from aeroshell.geometry import schema
+from aeroshell.checks import schema
 from aeroshell.sizing import case_schema as scs
 from aeroshell.studies import settings_schema
 from aeroshell.trajectory import flight_schema as fsch

@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
-FLOORS = ("geometry", "aero", "trajectory", "sizing", "studies", "viewer")
+FLOORS = ("checks", "geometry", "aero", "trajectory", "sizing", "studies", "viewer")
 
 _PROBE = r"""
 import importlib, json, sys

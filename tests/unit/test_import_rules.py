@@ -17,21 +17,22 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-FLOORS = ("geometry", "aero", "trajectory", "sizing", "studies", "viewer")
+FLOORS = ("checks", "geometry", "aero", "trajectory", "sizing", "studies", "viewer")
 
 #: What each floor (its folder) may import from the project (besides itself).
 ALLOWED = {
-    "geometry": set(),
-    "aero": {"geometry"},
-    "trajectory": {"geometry", "aero"},
-    "sizing": {"geometry", "aero", "trajectory"},
-    "studies": {"geometry", "aero", "trajectory", "sizing"},
-    "viewer": {"geometry", "aero", "trajectory", "sizing"},
-    "aeroshell": {"geometry", "aero", "trajectory", "sizing", "studies", "viewer"},
+    "checks": set(),  # the value and file checks every floor uses (floor 0)
+    "geometry": {"checks"},
+    "aero": {"checks", "geometry"},
+    "trajectory": {"checks", "geometry", "aero"},
+    "sizing": {"checks", "geometry", "aero", "trajectory"},
+    "studies": {"checks", "geometry", "aero", "trajectory", "sizing"},
+    "viewer": {"checks", "geometry", "aero", "trajectory", "sizing"},
+    "aeroshell": {"checks", "geometry", "aero", "trajectory", "sizing", "studies", "viewer"},
 }
 #: Modules that must not import any project package at all.
-LEAVES = ["aero/kernels.py", "aero/heating_kernels.py", "geometry/validate.py",
-          "geometry/files.py", "trajectory/eom.py", "trajectory/eom_tables.py",
+LEAVES = ["aero/kernels.py", "aero/heating_kernels.py", "checks/validate.py",
+          "checks/schema.py", "geometry/files.py", "trajectory/eom.py", "trajectory/eom_tables.py",
           "trajectory/eom_batch.py"]
 #: Folders of the repository that hold no project source.
 NOT_SOURCE = {".git", ".venv", "venv", "build", "dist", ".numba_cache", ".hypothesis",

@@ -1,6 +1,6 @@
 """A small declarative schema for the project's input files (case TOML, study TOML).
 
-One implementation for every floor (it sits beside :mod:`aeroshell.geometry.validate`, at the bottom
+One implementation for every floor (it sits beside :mod:`aeroshell.checks.validate`, at the bottom
 of the import graph): :class:`Setting` is one value's type and range, :class:`Table` a TOML table
 of settings and sub-tables, :class:`Tables` an array of tables. :func:`check_tree` walks a
 parsed file against a :class:`Table` and raises one :class:`ValueError` line naming the file,
