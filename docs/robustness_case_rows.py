@@ -1,5 +1,6 @@
 """Re-run the case-file rows of the second robustness review (issue 18: #1, #5 for case files,
-#16, #17 and the ``entry.altitude = 1e300`` part of #18) and print them as a Markdown table.
+#16, #17, the ``entry.altitude = 1e300`` part of #18 and #3, a design that lands no payload)
+and print them as a Markdown table.
 
 Run from the checkout: ``python docs/robustness_case_rows.py``. Each row copies the built-in
 ``msl`` case into a fresh temporary folder, changes one line, and runs the command that reads
@@ -23,7 +24,7 @@ MSL = (ROOT / "aeroshell" / "cases" / "msl.toml").read_text()
 TABLE = "altitude,density,temperature\n0,0.02,210\n10000,0.008,200\n20000,0.003,190\n"
 
 
-def sh(cmd: str, cwd: Path) -> tuple[int, str]:
+def sh(cmd: str, cwd: Path, first: bool = False) -> tuple[int, str]:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     try:
         p = subprocess.run(cmd, shell=True, cwd=cwd, capture_output=True, text=True, env=env,
@@ -31,7 +32,8 @@ def sh(cmd: str, cwd: Path) -> tuple[int, str]:
     except subprocess.TimeoutExpired:
         return -9, "(ran for 300 s: NOT refused)"
     lines = [x for x in p.stderr.strip().splitlines() if x.startswith("aeroshell:")]
-    lines = lines or p.stdout.strip().splitlines() or [""]
+    out = p.stdout.strip().splitlines()
+    lines = lines or (out[:1] if first else out) or [""]
     tb = " (TRACEBACK)" if "Traceback" in p.stderr else ""
     return p.returncode, lines[-1].strip() + tb
 
@@ -49,14 +51,14 @@ def main() -> None:
     rows: list[tuple[str, str, int, str]] = []
 
     def row(label: str, shown: str, text: str, cmd: str, extra: dict | None = None,
-            keep: str | None = None) -> None:
+            keep: str | None = None, first_stdout: bool = False) -> None:
         d = Path(tempfile.mkdtemp(prefix="aeroshell-case-rows-"))
         (d / "c.toml").write_text(text)
         for name, body in (extra or {}).items():
             (d / name).parent.mkdir(parents=True, exist_ok=True)
             (d / name).write_text(body)
         before = {str(p.relative_to(d)) for p in d.rglob("*")}
-        rc, line = sh(cmd, d)
+        rc, line = sh(cmd, d, first_stdout)
         left = sorted({str(p.relative_to(d)) for p in d.rglob("*")} - before)
         note = f"; written: {', '.join(left) or 'nothing'}"
         if keep is not None:
@@ -124,6 +126,10 @@ def main() -> None:
     # 18: the entry altitude
     row("18 results", "`entry.altitude = 1e300`",
         mutate(r"^altitude = 125.0e3", "altitude = 1e300"), fly)
+    # 3: a design that lands no payload is not feasible (a 100 % dry margin, in its range)
+    row("3 payload", "`[sizing] dry_margin = 1.0`, `A size c.toml --generations 2 "
+        "--population 6`", mutate(r"^crew = false", "crew = false\ndry_margin = 1.0"),
+        f"{a} size c.toml --generations 2 --population 6", first_stdout=True)
     print("| row | what (A = aeroshell; the msl case with one line changed) | exit | prints |")
     print("|---|---|---|---|")
     for label, shown, rc, text in rows:
