@@ -62,10 +62,14 @@ def main(argv: list[str] | None = None) -> int:
     from aeroshell.commands import _interrupt
 
     token = _interrupt.install(hard_exit=argv is None)
+    if argv is None:
+        _interrupt.quiet_trackers()
     try:
         rc = _main(argv)
         if argv is None and _interrupt.was_handled():  # Ctrl-C ended the live viewer:
             _exit_now(rc)  # everything is written; skip the slow interpreter teardown
+        if argv is None:
+            _finish(rc)  # the console's teardown, still under the Ctrl-C handler
         return rc
     except KeyboardInterrupt:
         return _interrupted(argv)
@@ -81,10 +85,36 @@ def _interrupted(argv) -> int:
     from aeroshell.commands import _interrupt
 
     _interrupt.uninstall(None)
+    if argv is None:  # the console: no worker outlives the command
+        _interrupt.kill_workers()
     print("aeroshell: interrupted", file=sys.stderr)
     if argv is None:  # the console: end now, without waiting for worker threads
         _exit_now(130)
     return 130
+
+
+def _finish(rc: int) -> None:
+    """End the console process after a command that ran to its end, with the Ctrl-C handler
+    still installed: a Ctrl-C during this teardown is an interrupt like any other (exit 130,
+    one line), never a ``KeyboardInterrupt`` traceback from an exit handler.
+
+    The worker pool is stopped first (:func:`sizing.executors.shutdown`: its idle workers end
+    and are waited for), then the interpreter's exit handlers run here (a Ctrl-C inside one
+    is quiet, :func:`aeroshell.commands._interrupt._quiet_unraisable`, and seen afterwards),
+    then the process ends without the interpreter's own slow teardown; every output was
+    committed before the command returned.
+    """
+    import atexit
+
+    from aeroshell.commands import _interrupt
+
+    executors = sys.modules.get("sizing.executors")
+    if executors is not None:
+        executors.shutdown()
+    atexit._run_exitfuncs()
+    if _interrupt.interrupted():
+        raise KeyboardInterrupt
+    _exit_now(rc)
 
 
 def _exit_now(rc: int) -> None:

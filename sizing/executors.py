@@ -8,7 +8,10 @@ fatal).
 
 - :class:`SerialExecutor`: in this process, in order.
 - :class:`JoblibExecutor`: joblib's loky local processes; numba is held to one thread in each
-  worker (the workers are the parallelism).
+  worker (the workers are the parallelism). Each worker ignores Ctrl-C (the parent stops the
+  pool) and ends itself within :data:`PARENT_WATCH_PERIOD` of its parent's death (a SIGKILL
+  of the parent leaves no worker computing cases nobody will store); :func:`shutdown` stops
+  the pool (``aeroshell``'s console calls it before it exits).
 - Dask: the studies layer registers a ``dask.distributed`` executor under the name ``"dask"``
   with :func:`register` (a factory ``(workers, **options) -> executor`` with the same
   ``map``); nothing here imports dask or starts a cluster.
@@ -21,6 +24,7 @@ floor 5. The studies layer imports it from here and adds Dask.
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
@@ -84,11 +88,108 @@ def _single_threaded(payload):
     return _call(fn, item, catch)
 
 
+#: Seconds between two looks of a worker at its parent (one ``getppid`` call: nothing per task).
+PARENT_WATCH_PERIOD = 0.2
+
+
+def _worker_start(parent: int) -> None:
+    """loky worker initialiser: ignore Ctrl-C, and end with the parent process.
+
+    A terminal's Ctrl-C reaches the whole process group; the parent alone decides (it stops
+    the pool, :mod:`aeroshell.commands._interrupt`), so a worker never prints its own
+    ``KeyboardInterrupt``. A daemon thread compares ``os.getppid()`` with ``parent`` every
+    :data:`PARENT_WATCH_PERIOD` s: once the parent is gone (SIGKILL, a crash) the worker is
+    re-parented and ends at once, whatever it was computing (what it computed would be lost:
+    nobody is left to store it). A worker whose parent died while it was starting ends here.
+    Its end closes its copy of loky's resource-tracker pipe: the tracker, once the parent and
+    every worker are gone, cleans up what they registered and ends too.
+    """
+    import signal
+    import threading
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if os.getppid() != parent:
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent,), name="aeroshell-parent-watch",
+                     daemon=True).start()
+
+
+def _watch_parent(parent: int) -> None:
+    import time
+
+    while os.getppid() == parent:
+        time.sleep(PARENT_WATCH_PERIOD)
+    os._exit(1)
+
+
+def _fork_exec_own_group(cmd, keep_fds, env=None):
+    """loky's ``fork_exec`` (``joblib/externals/loky/backend/fork_exec.py``, the same call)
+    with one change: the worker starts in a process group of its own (``setpgid(0, 0)``
+    between fork and exec). A terminal's Ctrl-C goes to its foreground process group; a
+    worker still importing numpy, before :func:`_worker_start` can ignore SIGINT, would
+    otherwise die of it with a ``KeyboardInterrupt`` traceback on the caller's terminal. The
+    parent alone gets the Ctrl-C and stops its workers."""
+    import _posixsubprocess
+    import subprocess
+
+    cmd = [os.fsencode(arg) for arg in cmd]
+    env = {**os.environ, **(env or {})}
+    encoded_env = [os.fsencode(f"{key}={value}") for key, value in env.items()]
+    keep_fds = tuple(sorted(map(int, keep_fds)))
+    errpipe_read, errpipe_write = os.pipe()
+    try:
+        return _posixsubprocess.fork_exec(
+            cmd, cmd[0:1], True, keep_fds, None, encoded_env, -1, -1, -1, -1, -1, -1,
+            errpipe_read, errpipe_write, False, False,
+            0,  # pgid_to_set: a process group of its own (loky: -1, the parent's)
+            None, None, None, -1, None, subprocess._USE_VFORK)
+    finally:
+        os.close(errpipe_read)
+        os.close(errpipe_write)
+
+
+def _own_group_spawns() -> None:
+    """Start loky's workers in their own process group (:func:`_fork_exec_own_group`).
+
+    Only where the call is known, CPython 3.11 to 3.13 on POSIX (3.14 changed
+    ``_posixsubprocess.fork_exec``): elsewhere loky's own ``fork_exec`` stays, and a Ctrl-C
+    during a worker's start-up may print that worker's traceback.
+    """
+    if os.name != "posix" or not (3, 11) <= sys.version_info[:2] <= (3, 13):
+        return
+    from joblib.externals.loky.backend import fork_exec
+
+    if getattr(fork_exec.fork_exec, "__name__", "") != "fork_exec":  # already ours
+        return
+    fork_exec.fork_exec = _fork_exec_own_group
+
+
+def shutdown(wait: bool = True) -> None:
+    """Stop the loky worker pool this process started, if any (imports nothing new).
+
+    Its workers are killed (between two ``map`` calls they are idle, so nothing is lost: a
+    graceful stop takes loky ~1 s, this ~0.1 s) and, with ``wait``, the pool's threads are
+    joined and its queues closed.
+    """
+    module = sys.modules.get("joblib.externals.loky.reusable_executor")
+    pool = getattr(module, "_executor", None)
+    if pool is not None and _POOL_OWNER.get("pid") == os.getpid():
+        pool.shutdown(wait=wait, kill_workers=True)
+        module._executor = None
+        _POOL_OWNER.clear()
+
+
+#: The process whose ``map`` started loky's pool (a forked child must not stop its parent's).
+_POOL_OWNER: dict[str, int] = {}
+
+
 class JoblibExecutor:
     """joblib (loky) local worker processes; results as they finish.
 
     The worker pool is loky's reusable executor, so successive ``map`` calls (a GA's
-    generations) reuse warm workers (their numba caches and imports).
+    generations) reuse warm workers (their numba caches and imports). Its workers start with
+    :func:`_worker_start` (Ctrl-C ignored, parent watched); the parent's pid is part of the
+    pool's arguments, so a pool inherited by another process (a fork) is never reused there.
     """
 
     name = "joblib"
@@ -98,12 +199,16 @@ class JoblibExecutor:
         self.batch_size = batch_size
 
     def map(self, fn: Callable, items: Iterable, catch: bool = False) -> Iterator[tuple[int, Any]]:
-        from joblib import Parallel, delayed
+        from joblib import Parallel, delayed, parallel_config
 
         items = list(items)
-        par = Parallel(n_jobs=self.workers, backend="loky", return_as="generator_unordered",
-                       batch_size=self.batch_size, inner_max_num_threads=1)
         parent = os.getpid()
+        _own_group_spawns()
+        with parallel_config(backend="loky", inner_max_num_threads=1, initializer=_worker_start,
+                             initargs=(parent,)):
+            par = Parallel(n_jobs=self.workers, return_as="generator_unordered",
+                           batch_size=self.batch_size)
+        _POOL_OWNER["pid"] = parent
         tagged = par(delayed(_tag)(i, (fn, item, catch, parent)) for i, item in enumerate(items))
         yield from tagged
 

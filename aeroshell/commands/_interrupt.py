@@ -15,6 +15,13 @@ A second raise never lands in :func:`aeroshell.cli.main` itself or in this modul
 looks at the frame it interrupts), so the final ``aeroshell: interrupted`` line is printed once.
 A Ctrl-C that lands in a callback which cannot pass it on (numba writing its cache through
 llvmlite) is not printed as an "Exception ignored" traceback (:func:`_quiet_unraisable`).
+
+Worker processes (``--workers``; loky or a Dask LocalCluster): before the console ends on a
+Ctrl-C, :func:`kill_workers` kills every process this one started (and theirs) except the
+resource trackers, which end by themselves once no process holds their pipe (after cleaning
+up the semaphores and folders they were told about). :func:`quiet_trackers` keeps them from
+printing their "leaked semaphore" warnings after ``aeroshell: interrupted``. The workers
+themselves ignore Ctrl-C and watch their parent (:func:`sizing.executors._worker_start`).
 """
 
 from __future__ import annotations
@@ -141,6 +148,7 @@ def _watchdog() -> None:
     if _state["done"] or not _state["hard_exit"]:
         return
     remove_temporaries()
+    kill_workers()
     with contextlib.suppress(Exception):
         sys.stderr.flush()
     os.write(2, b"aeroshell: interrupted\n")
@@ -168,3 +176,68 @@ def remove_temporaries() -> None:
             for stray in q.parent.glob(f".{q.name}.*"):  # a library's temporary of ours
                 stray.unlink()
         _temporaries.discard(p)
+
+
+#: The warning filter :func:`quiet_trackers` adds to ``PYTHONWARNINGS``.
+TRACKER_FILTER = "ignore:resource_tracker:UserWarning"
+
+
+def quiet_trackers() -> None:
+    """Console only, before any worker starts: the resource trackers of loky and of
+    multiprocessing (their processes inherit this environment) do not print "resource_tracker:
+    There appear to be N leaked semlock objects" after a Ctrl-C ended their parent; they clean
+    up those objects all the same."""
+    current = os.environ.get("PYTHONWARNINGS", "")
+    if TRACKER_FILTER not in current.split(","):
+        os.environ["PYTHONWARNINGS"] = ",".join(x for x in (current, TRACKER_FILTER) if x)
+
+
+def _children_by_parent() -> dict[int, list[int]]:
+    tree: dict[int, list[int]] = {}
+    with contextlib.suppress(OSError):
+        for entry in os.scandir("/proc"):
+            if not entry.name.isdigit():
+                continue
+            try:
+                with open(f"/proc/{entry.name}/stat", "rb") as fh:
+                    stat = fh.read()
+            except OSError:
+                continue
+            fields = stat[stat.rindex(b")") + 2:].split()
+            tree.setdefault(int(fields[1]), []).append(int(entry.name))
+    return tree
+
+
+def descendants(pid: int | None = None) -> list[int]:
+    """The processes ``pid`` (default this one) started, and theirs (Linux ``/proc``; an
+    empty list elsewhere)."""
+    tree = _children_by_parent()
+    out: list[int] = []
+    todo = list(tree.get(os.getpid() if pid is None else pid, []))
+    while todo:
+        child = todo.pop()
+        out.append(child)
+        todo.extend(tree.get(child, []))
+    return out
+
+
+def _is_tracker(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/cmdline", "rb") as fh:
+            return b"resource_tracker" in fh.read()
+    except OSError:
+        return False
+
+
+def kill_workers() -> int:
+    """SIGKILL the worker processes this process started, now (a Ctrl-C ends the command in
+    well under a second, and a worker must not outlive it); returns how many. Resource
+    trackers are left to end by themselves (see the module notes)."""
+    killed = 0
+    for pid in descendants():
+        if _is_tracker(pid):
+            continue
+        with contextlib.suppress(OSError):
+            os.kill(pid, signal.SIGKILL)
+            killed += 1
+    return killed

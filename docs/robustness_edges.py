@@ -1,0 +1,381 @@
+"""Ctrl-C and SIGKILL with workers: the sweep behind docs/robustness.md, "Ctrl-C and SIGKILL
+with workers" (issue 18, rows 10 and 11).
+
+``python docs/robustness_edges.py [--points 30] [--kills 5] [--dask-points 0] > sweep.md``
+
+For each command (``aeroshell size msl --workers 2 -o DIR`` and ``aeroshell study FILE
+--workers 2 -o DIR`` on a small GA study, :data:`SMALL_STUDY`) one normal run is timed first;
+then ``--points`` runs each get SIGINT at a time spread from 0 s to past the end of that normal
+run (evenly, plus a sixth of them packed into its last 0.6 s, where the result is printed and
+the pools are closed). The SIGINT goes to the command's whole process group, as a terminal's
+Ctrl-C does (the workers get it too). ``--kills`` runs of the study get SIGKILL (the parent
+only) while cases run. ``--dask-points`` adds a sweep of ``study FILE --executor dask``.
+
+Each command runs in its own session (``start_new_session``) with its own empty folder and
+``TMPDIR``; after it exits, the processes still in its session are counted (the workers and
+resource trackers it started keep the session id when orphaned) 2 s and 10 s later, then
+killed so that one trial cannot disturb the next. Leftover files: anything in the folder or
+in ``TMPDIR`` besides the complete output (``size``: the five files of ``-o DIR``, or no
+``DIR``; ``study``: ``DIR/results.sqlite``, which is appended case by case by design and must
+pass SQLite's integrity check, with no ``-wal``/``-shm``/``-journal`` beside it) and new
+``loky``/``joblib`` entries in ``/dev/shm``.
+
+Prints Markdown tables (one row per trial: signal time, exit code, last stderr line,
+traceback yes/no, processes left after 2 s and 10 s, leftover files) and a summary line per
+table. Linux only (``/proc``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import re
+import shutil
+import signal
+import sqlite3
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: A GA study small enough that one run takes a few seconds on two workers (four cases, a
+#: 6 x 3 GA each); the settings are those of studies/builtin/paper-trades.toml's [quick].
+SMALL_STUDY = """\
+name = "edges-small"
+description = "a small GA study for the Ctrl-C and SIGKILL sweep (docs/robustness_edges.py)"
+evaluate = "size"
+seed = 18
+
+[fixed]
+vehicle = "sphere_cone_10m"
+entry_velocity_kms = 4.0
+decelerator = "iad30"
+restarts = 1
+population = 6
+generations = 3
+
+[factors]
+entry_mass_t = [20, 30, 40, 50]
+"""
+
+#: The files of ``size -o DIR``.
+SIZE_FILES = {"trajectory.parquet", "ledger.csv", "breakdown.csv", "convergence.csv",
+              "convergence.png"}
+
+
+@dataclass
+class Trial:
+    """One run of a command with one signal."""
+
+    when: float | None  #: seconds after the start the signal was sent (None: no signal)
+    rc: int | str
+    last: str
+    traceback: bool
+    left_2s: int
+    left_10s: int
+    files: str
+    gone_after: float | None = None  #: seconds from SIGKILL until the session was empty
+    elapsed: float = 0.0  #: seconds from the start to the exit of the command
+    ended_first: bool = False  #: the command had ended before the signal was due
+    after_result: float | None = None  #: the signal was sent this long after the result
+    printed: float | None = None  #: seconds from the start until stdout got its first bytes
+    rerun: str = ""  #: after a SIGKILL: what a rerun on the same folder did
+    stderr: str = ""  #: the command's whole stderr
+
+
+def _env(tmpdir: Path) -> dict:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(ROOT), env.get("PYTHONPATH")) if p)
+    env["TMPDIR"] = str(tmpdir)
+    env.pop("JOBLIB_TEMP_FOLDER", None)
+    return env
+
+
+def session(sid: int) -> list[int]:
+    """Live processes (not zombies) whose session id is ``sid``."""
+    out = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            stat = (d / "stat").read_text()
+        except OSError:
+            continue
+        fields = stat[stat.rindex(")") + 2:].split()
+        if fields[0] != "Z" and int(fields[3]) == sid:
+            out.append(int(d.name))
+    return out
+
+
+def _kill_session(sid: int) -> None:
+    for pid in session(sid):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except OSError:
+            pass
+
+
+def _shm() -> set[str]:
+    try:
+        return {n for n in os.listdir("/dev/shm") if re.search(r"loky|joblib", n)}
+    except OSError:
+        return set()
+
+
+def _last_line(text: str) -> str:
+    lines = [ln.strip() for ln in re.split(r"[\r\n]", text) if ln.strip()]
+    return lines[-1] if lines else ""
+
+
+def _leftovers(cwd: Path, tmpdir: Path, kind: str, shm_before: set[str]) -> str:
+    bad = []
+    for p in sorted(cwd.rglob("*")):
+        rel = p.relative_to(cwd)
+        if rel.parts[0] in ("tmp", "study.toml"):
+            continue
+        if kind == "size":
+            if rel.parts[0] == "out" and len(rel.parts) == 2 and rel.name in SIZE_FILES:
+                continue
+            if rel == Path("out"):
+                continue
+        else:
+            if rel in (Path("out"), Path("out/results.sqlite")):
+                continue
+        bad.append(str(rel))
+    out = cwd / "out"
+    if kind == "size" and out.exists():
+        missing = SIZE_FILES - {p.name for p in out.iterdir()}
+        if missing:
+            bad.append(f"out/ lacks {', '.join(sorted(missing))}")
+    if kind == "study" and (out / "results.sqlite").exists():
+        try:
+            db = sqlite3.connect(f"file:{out / 'results.sqlite'}?mode=ro", uri=True)
+            ok = db.execute("PRAGMA integrity_check").fetchone()[0]
+            db.close()
+        except sqlite3.Error as exc:
+            ok = f"unreadable ({exc})"
+        if ok != "ok":
+            bad.append(f"store {ok}")
+    bad += [f"TMPDIR/{p.relative_to(tmpdir)}" for p in sorted(tmpdir.rglob("*"))]
+    bad += [f"/dev/shm/{n}" for n in sorted(_shm() - shm_before)]
+    return ", ".join(bad) if bad else "none"
+
+
+def trial(cmd: list[str], kind: str, when: float | None, sig: int = signal.SIGINT,
+          after_result: float | None = None, rerun: bool = False) -> Trial:
+    """Run ``cmd`` in a fresh folder and session; send ``sig`` ``when`` s after the start, or
+    ``after_result`` s after the command printed its result (its first bytes on stdout: the
+    teardown), SIGINT to the process group, SIGKILL to the command only. ``rerun``: after the
+    trial, run ``cmd`` again on the same folder (``--json``) and say what it did."""
+    base = Path(tempfile.mkdtemp(prefix="aeroshell-edges-"))
+    cwd, tmpdir, logs = base / "run", base / "run" / "tmp", base / "logs"
+    for d in (cwd, tmpdir, logs):
+        d.mkdir(parents=True)
+    (cwd / "study.toml").write_text(SMALL_STUDY)
+    shm_before = _shm()
+    with open(logs / "out", "wb") as out, open(logs / "err", "wb") as err:
+        t0 = time.monotonic()
+        proc = subprocess.Popen(cmd, cwd=cwd, env=_env(tmpdir), stdout=out, stderr=err,
+                                stdin=subprocess.DEVNULL, start_new_session=True)
+        ended_first = False
+        gone_after = printed = None
+        if after_result is not None:
+            while proc.poll() is None and not (logs / "out").stat().st_size:
+                time.sleep(0.002)
+            printed = time.monotonic() - t0
+            when = printed + after_result
+        if when is not None:
+            while time.monotonic() - t0 < when and proc.poll() is None:
+                time.sleep(0.002)
+            if proc.poll() is not None:
+                ended_first = True
+            elif sig == signal.SIGKILL:
+                os.kill(proc.pid, sig)
+                tk = time.monotonic()
+                proc.wait()
+                while session(proc.pid) and time.monotonic() - tk < 60:
+                    time.sleep(0.05)
+                gone_after = time.monotonic() - tk if not session(proc.pid) else None
+            else:
+                os.killpg(proc.pid, sig)
+        try:
+            rc: int | str = proc.wait(timeout=120)
+        except subprocess.TimeoutExpired:
+            _kill_session(proc.pid)
+            proc.wait()
+            rc = "hung"
+        t_exit = time.monotonic()
+    time.sleep(max(0.0, t_exit + 2.0 - time.monotonic()))
+    left_2 = len(session(proc.pid))
+    left_10 = 0
+    if left_2:  # nothing can start in an empty session: only then wait on
+        time.sleep(max(0.0, t_exit + 10.0 - time.monotonic()))
+        left_10 = len(session(proc.pid))
+        _kill_session(proc.pid)
+        time.sleep(0.5)
+    text = (logs / "err").read_bytes().decode("utf-8", "replace")
+    files = _leftovers(cwd, tmpdir, kind, shm_before)
+    again = ""
+    if rerun:
+        done = subprocess.run(cmd + ["--json"], cwd=cwd, env=_env(tmpdir), capture_output=True,
+                              text=True, stdin=subprocess.DEVNULL)
+        try:
+            import json
+
+            d = json.loads(done.stdout)
+            again = (f"exit {done.returncode}: {d['skipped']} kept, {d['computed']} computed, "
+                     f"{d['failed']} failed")
+        except (ValueError, KeyError):
+            again = f"exit {done.returncode}: {_last_line(done.stderr)}"
+    shutil.rmtree(base, ignore_errors=True)
+    if sig == signal.SIGKILL and isinstance(rc, int) and rc < 0:
+        rc = f"killed ({signal.Signals(-rc).name})"
+    return Trial(when, rc, _last_line(text), "Traceback" in text, left_2, left_10, files,
+                 gone_after, t_exit - t0, ended_first, after_result, printed, again, text)
+
+
+def _times(length: float, n: int) -> list[tuple[float | None, float | None]]:
+    """``n`` signals: ``(when, after_result)``. Most are spread evenly from 0 s to 15 % past
+    ``length`` (a normal run's length); a fifth (at least three) are aimed at the teardown,
+    0 s to 0.15 s after the result is printed (when the pools are closed and the exit handlers
+    run), which a fixed time hits only by luck."""
+    k = max(3, n // 5)
+    even = [(round(1.15 * length * i / (n - k - 1), 2), None) for i in range(n - k)]
+    late = [0.0, 0.005, 0.01, 0.02, 0.04, 0.08, 0.15, 0.3][:k]
+    late += [0.5 + 0.1 * i for i in range(k - len(late))]
+    return even + [(None, d) for d in late]
+
+
+def _cell(text: str, width: int = 64) -> str:
+    text = text.replace("|", "\\|")
+    return text if len(text) <= width else text[: width - 1] + "…"
+
+
+#: Files a SIGKILL must leave (nothing can clean up after it): the store's SQLite journal and
+#: its lock, both recovered by the next run on the folder (the rerun column).
+_STORE_SIDECARS = re.compile(r"^out/results\.sqlite(-wal|-shm|-journal|\.lock)$")
+
+
+def _bad_files(r: Trial, kill: bool) -> bool:
+    if r.files == "none":
+        return False
+    if kill:
+        return any(not _STORE_SIDECARS.match(f) for f in r.files.split(", "))
+    return True
+
+
+def table(title: str, rows: list[Trial], kill: bool = False) -> str:
+    if kill:
+        head = ["SIGKILL at (s)", "exit", "session empty after (s)", "traceback",
+                "left after 2 s", "left after 10 s", "leftover files", "rerun on the folder"]
+    else:
+        head = ["signal at (s)", "exit", "ended after (s)", "last stderr line", "traceback",
+                "left after 2 s", "left after 10 s", "leftover files"]
+    lines = [f"**{title}**", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        if r.after_result is not None:
+            when = (f"result + {r.after_result:.2f}"
+                    + (f" ({r.printed + r.after_result:.2f})" if r.printed is not None else ""))
+        else:
+            when = "none" if r.when is None else f"{r.when:.2f}"
+        if r.ended_first:
+            when += " (after the end)"
+        if kill:
+            gone = f"{r.gone_after:.2f}" if r.gone_after is not None else "> 60"
+            cells = [when, str(r.rc), gone, "yes" if r.traceback else "no", str(r.left_2s),
+                     str(r.left_10s), _cell(r.files, 90), r.rerun]
+        else:
+            stop = "-" if r.ended_first or r.when is None else f"{r.elapsed - r.when:.2f}"
+            cells = [when, str(r.rc), stop, f"`{_cell(r.last)}`", "yes" if r.traceback else "no",
+                     str(r.left_2s), str(r.left_10s), _cell(r.files)]
+        lines.append("| " + " | ".join(cells) + " |")
+    sent = [r for r in rows if not r.ended_first]
+    orphans = sum(r.left_2s > 0 for r in rows)
+    files = sum(_bad_files(r, kill) for r in rows)
+    tb = sum(r.traceback for r in rows)
+    if kill:
+        gone = [r.gone_after for r in rows if r.gone_after is not None]
+        worst = f"{max(gone):.2f} s" if gone else "-"
+        summary = (f"{len(rows)} trials, {tb} tracebacks, {len(rows) - len(gone)} with a worker "
+                   f"alive 60 s after the SIGKILL, {orphans} with orphans 2 s after it, session "
+                   f"empty within {worst} of the SIGKILL at worst, {files} with leftover files "
+                   f"besides the store's journal and lock")
+    else:
+        n130 = sum(r.rc == 130 for r in sent)
+        line = sum(r.last == "aeroshell: interrupted" for r in sent)
+        stops = [r.elapsed - r.when for r in sent if r.when is not None]
+        worst = f"{max(stops):.2f} s" if stops else "-"
+        summary = (f"{len(rows)} trials ({len(rows) - len(sent)} signalled after the command "
+                   f"had ended, exit 0), {n130} of {len(sent)} exit 130, {line} of {len(sent)} "
+                   f"ending with `aeroshell: interrupted`, {tb} tracebacks, {orphans} with "
+                   f"orphans after 2 s, {files} with leftover files; ended within {worst} of "
+                   f"the signal at worst")
+    lines += ["", f"Summary: {summary}.", ""]
+    return "\n".join(lines)
+
+
+def _cpu() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--points", type=int, default=30, help="SIGINT times per command")
+    ap.add_argument("--kills", type=int, default=5, help="SIGKILL trials of the study")
+    ap.add_argument("--dask-points", type=int, default=0,
+                    help="SIGINT times of study --executor dask (0: none)")
+    ap.add_argument("--only", choices=["size", "study", "kill", "dask"], action="append",
+                    help="run only these parts (repeatable)")
+    a = ap.parse_args(argv)
+    py = [sys.executable, "-m", "aeroshell.cli"]
+    commands = {
+        "size": (py + ["size", "msl", "--workers", "2", "-o", "out", "--no-progress"], "size"),
+        "study": (py + ["study", "study.toml", "--workers", "2", "-o", "out"], "study"),
+        "dask": (py + ["study", "study.toml", "--workers", "2", "--executor", "dask", "-o",
+                       "out"], "study"),
+    }
+    parts = a.only or ["size", "study", "kill"] + (["dask"] if a.dask_points else [])
+    load = os.getloadavg()[0]
+    print(f"CPU: {_cpu()} ({os.cpu_count()} logical cores), load average {load:.1f} at the "
+          f"start; command `python docs/robustness_edges.py --points {a.points} --kills "
+          f"{a.kills} --dask-points {a.dask_points}`\n")
+    lengths = {}
+    for part in parts:
+        name = "study" if part == "kill" else part
+        cmd, kind = commands[name]
+        if name not in lengths:
+            normal = trial(cmd, kind, None)
+            lengths[name] = normal.elapsed
+            print(f"`{' '.join(['aeroshell'] + cmd[3:])}`: a normal run takes "
+                  f"{normal.elapsed:.1f} s (exit {normal.rc}, processes left after 2 s "
+                  f"{normal.left_2s}, leftover files {normal.files})\n", flush=True)
+        length = lengths[name]
+        if part == "kill":
+            # SIGKILL while cases run: from 30 % to 85 % of a normal run
+            times = [round(length * (0.3 + 0.55 * i / max(1, a.kills - 1)), 2)
+                     for i in range(a.kills)]
+            rows = [trial(cmd, kind, t, signal.SIGKILL, rerun=True) for t in times]
+            print(table(f"SIGKILL of `aeroshell study study.toml --workers 2 -o out` "
+                        f"({a.kills} trials)", rows, kill=True), flush=True)
+            continue
+        n = a.dask_points if part == "dask" else a.points
+        rows = [trial(cmd, kind, t, after_result=d) for t, d in _times(length, n)]
+        print(table(f"Ctrl-C (SIGINT to the process group) of "
+                    f"`{' '.join(['aeroshell'] + cmd[3:])}` ({n} trials)", rows), flush=True)
+    print(f"load average {os.getloadavg()[0]:.1f} at the end")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
