@@ -85,8 +85,9 @@ def _interrupted(argv) -> int:
     from aeroshell.commands import _interrupt
 
     _interrupt.uninstall(None)
-    if argv is None:  # the console: no worker outlives the command
+    if argv is None:  # the console: no worker outlives the command, nor its scratch
         _interrupt.kill_workers()
+        _interrupt.remove_temporaries()
     print("aeroshell: interrupted", file=sys.stderr)
     if argv is None:  # the console: end now, without waiting for worker threads
         _exit_now(130)

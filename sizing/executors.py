@@ -122,46 +122,61 @@ def _watch_parent(parent: int) -> None:
     os._exit(1)
 
 
-def _fork_exec_own_group(cmd, keep_fds, env=None):
-    """loky's ``fork_exec`` (``joblib/externals/loky/backend/fork_exec.py``, the same call)
-    with one change: the worker starts in a process group of its own (``setpgid(0, 0)``
-    between fork and exec). A terminal's Ctrl-C goes to its foreground process group; a
-    worker still importing numpy, before :func:`_worker_start` can ignore SIGINT, would
-    otherwise die of it with a ``KeyboardInterrupt`` traceback on the caller's terminal. The
-    parent alone gets the Ctrl-C and stops its workers."""
+def _fork_exec_in_own_group(args: list, executable: bytes, keep_fds, env) -> int:
+    """``_posixsubprocess.fork_exec`` as loky's ``fork_exec`` and multiprocessing's
+    ``spawnv_passfds`` call it, with one change: the child starts in a process group of its
+    own (``setpgid(0, 0)`` between fork and exec; they pass -1, the parent's group).
+
+    A terminal's Ctrl-C goes to its foreground process group. A worker still importing numpy,
+    before :func:`_worker_start` (or Dask's worker) can ignore SIGINT, would otherwise die of
+    it with a ``KeyboardInterrupt`` traceback on the caller's terminal. In its own group the
+    worker never gets that Ctrl-C: the parent alone does, and stops its workers.
+    """
     import _posixsubprocess
     import subprocess
 
-    cmd = [os.fsencode(arg) for arg in cmd]
-    env = {**os.environ, **(env or {})}
-    encoded_env = [os.fsencode(f"{key}={value}") for key, value in env.items()]
-    keep_fds = tuple(sorted(map(int, keep_fds)))
     errpipe_read, errpipe_write = os.pipe()
     try:
         return _posixsubprocess.fork_exec(
-            cmd, cmd[0:1], True, keep_fds, None, encoded_env, -1, -1, -1, -1, -1, -1,
-            errpipe_read, errpipe_write, False, False,
-            0,  # pgid_to_set: a process group of its own (loky: -1, the parent's)
+            args, [executable], True, tuple(sorted(map(int, keep_fds))), None, env,
+            -1, -1, -1, -1, -1, -1, errpipe_read, errpipe_write, False, False,
+            0,  # pgid_to_set: a process group of its own
             None, None, None, -1, None, subprocess._USE_VFORK)
     finally:
         os.close(errpipe_read)
         os.close(errpipe_write)
 
 
-def _own_group_spawns() -> None:
-    """Start loky's workers in their own process group (:func:`_fork_exec_own_group`).
+def _loky_fork_exec(cmd, keep_fds, env=None):
+    """loky's ``fork_exec`` (joblib/externals/loky/backend/fork_exec.py), own group."""
+    cmd = [os.fsencode(arg) for arg in cmd]
+    env = [os.fsencode(f"{k}={v}") for k, v in {**os.environ, **(env or {})}.items()]
+    return _fork_exec_in_own_group(cmd, cmd[0], keep_fds, env)
 
-    Only where the call is known, CPython 3.11 to 3.13 on POSIX (3.14 changed
-    ``_posixsubprocess.fork_exec``): elsewhere loky's own ``fork_exec`` stays, and a Ctrl-C
-    during a worker's start-up may print that worker's traceback.
+
+def _mp_spawnv_passfds(path, args, passfds):
+    """multiprocessing's ``util.spawnv_passfds`` (Dask's worker processes), own group."""
+    return _fork_exec_in_own_group(args, path, passfds, None)
+
+
+def own_group_spawns() -> None:
+    """Start loky's and multiprocessing's worker processes in process groups of their own
+    (:func:`_fork_exec_in_own_group`), for this process from now on.
+
+    Only where the replaced calls are known: CPython 3.11 to 3.13 on POSIX (3.14 changed
+    ``_posixsubprocess.fork_exec``). Elsewhere nothing changes, and a Ctrl-C during a worker's
+    start-up may print that worker's traceback.
     """
     if os.name != "posix" or not (3, 11) <= sys.version_info[:2] <= (3, 13):
         return
-    from joblib.externals.loky.backend import fork_exec
+    import multiprocessing.util as mp_util
 
-    if getattr(fork_exec.fork_exec, "__name__", "") != "fork_exec":  # already ours
-        return
-    fork_exec.fork_exec = _fork_exec_own_group
+    from joblib.externals.loky.backend import fork_exec as loky_fork_exec
+
+    if loky_fork_exec.fork_exec is not _loky_fork_exec:
+        loky_fork_exec.fork_exec = _loky_fork_exec
+    if mp_util.spawnv_passfds is not _mp_spawnv_passfds:
+        mp_util.spawnv_passfds = _mp_spawnv_passfds
 
 
 def shutdown(wait: bool = True) -> None:
@@ -203,7 +218,7 @@ class JoblibExecutor:
 
         items = list(items)
         parent = os.getpid()
-        _own_group_spawns()
+        own_group_spawns()
         with parallel_config(backend="loky", inner_max_num_threads=1, initializer=_worker_start,
                              initargs=(parent,)):
             par = Parallel(n_jobs=self.workers, return_as="generator_unordered",

@@ -44,18 +44,23 @@ class DaskExecutor:
         ``tcp://HOST:PORT`` of a running scheduler; ``None`` starts a local cluster.
     timeout
         Seconds to wait for a running scheduler.
+    local_directory
+        The local cluster's scratch folder (Dask's default: ``dask-scratch-space`` in the
+        system's temporary folder, shared and never removed); ``aeroshell study`` gives a
+        folder of its own and removes it.
     """
 
     name = "dask"
 
     def __init__(self, workers: int = 2, scheduler: str | None = None,
-                 timeout: float = 10.0) -> None:
+                 timeout: float = 10.0, local_directory: str | None = None) -> None:
         if scheduler is not None and (not isinstance(scheduler, str) or "://" not in scheduler):
             raise ValueError(f"scheduler address must look like tcp://HOST:8786, "
                              f"got {scheduler!r}")
         self.workers = validate.integer("workers", workers, 1, 1024)
         self.scheduler = scheduler
         self.timeout = validate.positive("timeout", timeout, "s")
+        self.local_directory = None if local_directory is None else str(local_directory)
         self._client = None
         self._cluster = None
 
@@ -71,14 +76,20 @@ class DaskExecutor:
         from distributed import Client, LocalCluster
 
         if self.scheduler is None:
+            _sx.own_group_spawns()  # a terminal's Ctrl-C reaches this process, not workers
             # the nannies run in this process and put their pre-spawn environment into
             # os.environ for good (NUMBA_NUM_THREADS=1, OMP_NUM_THREADS=1, ...): give this
             # process its own environment back once the workers are spawned
             saved = dict(os.environ)
+            config, extra = dict(LOCAL_CONFIG), {}
+            if self.local_directory is not None:  # the scheduler's scratch and the workers'
+                config["temporary-directory"] = self.local_directory
+                extra["local_directory"] = self.local_directory
             try:
-                with dask.config.set(LOCAL_CONFIG):
+                with dask.config.set(config):
                     self._cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                                                 processes=True, dashboard_address=None)
+                                                 processes=True, dashboard_address=None,
+                                                 **extra)
             finally:
                 for key in set(os.environ) - set(saved):
                     del os.environ[key]

@@ -110,6 +110,15 @@ def run(args) -> int:
         plan_outputs(folders={"--out": folder}, inputs=inputs)
     folder.parent.mkdir(parents=True, exist_ok=True)  # the store makes the folder itself
     opts = {"scheduler": scheduler} if kind == "dask" else {}
+    scratch = None
+    if kind == "dask" and scheduler is None:  # the local cluster's scratch: ours, removed
+        import tempfile
+
+        from aeroshell.commands import _interrupt
+
+        scratch = tempfile.mkdtemp(prefix="aeroshell-dask-")
+        _interrupt.remember([scratch])
+        opts["local_directory"] = scratch
     ex = executors.get(kind, workers, **opts)
     try:
         if scheduler is not None:
@@ -118,6 +127,11 @@ def run(args) -> int:
                            progress=not args.json, restart=args.restart)
     finally:
         ex.close()
+        if scratch is not None:
+            import shutil
+
+            shutil.rmtree(scratch, ignore_errors=True)
+            _interrupt.forget([scratch])
     if args.json:
         _args.print_json(summary.as_dict())
     else:
