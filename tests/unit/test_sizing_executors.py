@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from sizing import executors as ex
@@ -34,3 +36,41 @@ def test_registry():
         ex.get(workers=0)
     ex.register("mine", lambda workers=1, **kw: ex.SerialExecutor())
     assert isinstance(ex.get("mine"), ex.SerialExecutor)
+
+
+def _worker_state(_):
+    import signal
+    import threading
+
+    return (os.getpid(), os.getppid(), os.getpgid(0), signal.getsignal(signal.SIGINT),
+            any(t.name == "aeroshell-parent-watch" for t in threading.enumerate()))
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="Linux /proc")
+def test_joblib_workers_ignore_ctrl_c_watch_their_parent_and_end_with_the_pool():
+    """A terminal's Ctrl-C reaches its foreground process group: the workers are in groups of
+    their own and ignore SIGINT (the parent stops them); each watches its parent (a SIGKILL
+    of the parent takes them down); shutdown() ends them."""
+    import signal
+
+    states = ex.ordered(ex.get("joblib", 2), _worker_state, range(8))
+    workers = {s[0] for s in states}
+    assert os.getpid() not in workers
+    for pid, ppid, pgid, handler, watched in states:
+        assert ppid == os.getpid() and watched
+        assert handler == signal.SIG_IGN
+        assert pgid != os.getpgid(0)
+    ex.shutdown()
+    assert not any(_alive(pid) for pid in workers)
+    ex.shutdown()  # no pool: nothing to do
+    again = {s[0] for s in ex.ordered(ex.get("joblib", 2), _worker_state, range(4))}
+    assert not again & workers  # a fresh pool after a shutdown
+    ex.shutdown()
