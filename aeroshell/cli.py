@@ -16,10 +16,11 @@ listed in :data:`COMMANDS`, so one heavy import at a module top slows down every
 
 from __future__ import annotations
 
-import argparse
-import importlib
 import sys
-import warnings
+
+# Nothing else at the top: the Ctrl-C handler (:func:`main`) is installed a millisecond after
+# the interpreter starts this module, so that a Ctrl-C during the imports that follow is an
+# interrupt (exit 130, one line) rather than a KeyboardInterrupt traceback.
 
 #: Sub-command modules, in the order ``aeroshell --help`` lists them.
 COMMANDS = ["demo", "mesh", "aero", "trim", "areas", "calibrate", "view", "heat", "fly", "size",
@@ -30,12 +31,21 @@ class UsageError(ValueError):
     """Bad command-line input (exit status 2)."""
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, exit 2
-        raise UsageError(f"{self.prog}: {message}")
+def _parser_class():
+    import argparse
+
+    class _Parser(argparse.ArgumentParser):
+        def error(self, message: str) -> None:  # one line, exit 2
+            raise UsageError(f"{self.prog}: {message}")
+
+    return _Parser
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser():
+    """The ``argparse`` parser of every sub-command."""
+    import importlib
+
+    _Parser = _parser_class()
     parser = _Parser(
         prog="aeroshell",
         description="Conceptual design of Mars entry vehicles (Steinfeldt et al., AIAA 2009).",
@@ -132,6 +142,8 @@ def _exit_now(rc: int) -> None:
 
 
 def _main(argv: list[str] | None) -> int:
+    import warnings
+
     warnings.filterwarnings("ignore", message=".*zmq.eventloop.*")
     try:
         parser = build_parser()
@@ -164,6 +176,8 @@ def _one_line(exc: BaseException) -> str:
 
 def console() -> int:
     """The console script: :func:`main` with warnings shown as one line each."""
+    import warnings
+
     warnings.showwarning = _show_warning
     return main()
 

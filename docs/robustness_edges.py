@@ -127,12 +127,19 @@ def _shm() -> set[str]:
         return set()
 
 
+def _ours(name: str, pid: int) -> bool:
+    """A /dev/shm entry made by process ``pid`` (joblib's memmapping folder
+    ``joblib_memmapping_folder_PID_...``, loky's semaphores ``sem.loky-PID-...``): other
+    processes on the machine make theirs meanwhile."""
+    return f"_{pid}_" in name or f"-{pid}-" in name
+
+
 def _last_line(text: str) -> str:
     lines = [ln.strip() for ln in re.split(r"[\r\n]", text) if ln.strip()]
     return lines[-1] if lines else ""
 
 
-def _leftovers(cwd: Path, tmpdir: Path, kind: str, shm_before: set[str]) -> str:
+def _leftovers(cwd: Path, tmpdir: Path, kind: str, shm_before: set[str], pid: int) -> str:
     bad = []
     for p in sorted(cwd.rglob("*")):
         rel = p.relative_to(cwd)
@@ -162,7 +169,7 @@ def _leftovers(cwd: Path, tmpdir: Path, kind: str, shm_before: set[str]) -> str:
         if ok != "ok":
             bad.append(f"store {ok}")
     bad += [f"TMPDIR/{p.relative_to(tmpdir)}" for p in sorted(tmpdir.rglob("*"))]
-    bad += [f"/dev/shm/{n}" for n in sorted(_shm() - shm_before)]
+    bad += [f"/dev/shm/{n}" for n in sorted(_shm() - shm_before) if _ours(n, pid)]
     return ", ".join(bad) if bad else "none"
 
 
@@ -172,7 +179,7 @@ def trial(cmd: list[str], kind: str, when: float | None, sig: int = signal.SIGIN
     ``after_result`` s after the command printed its result (its first bytes on stdout: the
     teardown), SIGINT to the process group, SIGKILL to the command only. ``rerun``: after the
     trial, run ``cmd`` again on the same folder (``--json``) and say what it did."""
-    base = Path(tempfile.mkdtemp(prefix="aeroshell-edges-"))
+    base = Path(tempfile.mkdtemp(prefix="robustness-edges-"))
     cwd, tmpdir, logs = base / "run", base / "run" / "tmp", base / "logs"
     for d in (cwd, tmpdir, logs):
         d.mkdir(parents=True)
@@ -219,7 +226,7 @@ def trial(cmd: list[str], kind: str, when: float | None, sig: int = signal.SIGIN
         _kill_session(proc.pid)
         time.sleep(0.5)
     text = (logs / "err").read_bytes().decode("utf-8", "replace")
-    files = _leftovers(cwd, tmpdir, kind, shm_before)
+    files = _leftovers(cwd, tmpdir, kind, shm_before, proc.pid)
     again = ""
     if rerun:
         done = subprocess.run(cmd + ["--json"], cwd=cwd, env=_env(tmpdir), capture_output=True,
@@ -335,7 +342,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--kills", type=int, default=5, help="SIGKILL trials of the study")
     ap.add_argument("--dask-points", type=int, default=0,
                     help="SIGINT times of study --executor dask (0: none)")
-    ap.add_argument("--only", choices=["size", "study", "kill", "dask"], action="append",
+    ap.add_argument("--startup-points", type=int, default=12,
+                    help="SIGINT times of size in its first moments, every 20 ms from 0 s")
+    ap.add_argument("--only", choices=["startup", "size", "study", "kill", "dask"],
+                    action="append",
                     help="run only these parts (repeatable)")
     a = ap.parse_args(argv)
     py = [sys.executable, "-m", "aeroshell.cli"]
@@ -345,13 +355,21 @@ def main(argv: list[str] | None = None) -> int:
         "dask": (py + ["study", "study.toml", "--workers", "2", "--executor", "dask", "-o",
                        "out"], "study"),
     }
-    parts = a.only or ["size", "study", "kill"] + (["dask"] if a.dask_points else [])
+    parts = a.only or (["startup"] if a.startup_points else []) + ["size", "study", "kill"] + (
+        ["dask"] if a.dask_points else [])
     load = os.getloadavg()[0]
     print(f"CPU: {_cpu()} ({os.cpu_count()} logical cores), load average {load:.1f} at the "
           f"start; command `python docs/robustness_edges.py --points {a.points} --kills "
-          f"{a.kills} --dask-points {a.dask_points}`\n")
+          f"{a.kills} --dask-points {a.dask_points} --startup-points {a.startup_points}`\n")
     lengths = {}
     for part in parts:
+        if part == "startup":  # the interpreter's start and the first imports
+            cmd, kind = commands["size"]
+            rows = [trial(cmd, kind, round(0.02 * i, 2)) for i in range(a.startup_points)]
+            print(table(f"Ctrl-C in the first {0.02 * (a.startup_points - 1):.2f} s of "
+                        f"`{' '.join(['aeroshell'] + cmd[3:])}` ({a.startup_points} trials)",
+                        rows), flush=True)
+            continue
         name = "study" if part == "kill" else part
         cmd, kind = commands[name]
         if name not in lengths:

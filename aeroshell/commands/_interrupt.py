@@ -28,13 +28,13 @@ from __future__ import annotations
 
 import contextlib
 import os
-import shutil
 import signal
 import sys
 import threading
 import time
-from collections.abc import Iterable
-from pathlib import Path
+
+# only the standard library's lightest modules here: the console installs the handler before
+# anything else is imported
 
 _state = {"hits": 0, "done": True, "hard_exit": False, "main": None, "watchdog": False,
           "wakeup": None}
@@ -155,17 +155,21 @@ def _watchdog() -> None:
     os._exit(130)
 
 
-def remember(paths: Iterable) -> None:
-    """Register temporary outputs to remove if the process must be ended by force."""
+def remember(paths) -> None:
+    """Register temporary outputs (an iterable of paths) to remove if the process must be
+    ended by force."""
     _temporaries.update(str(p) for p in paths)
 
 
-def forget(paths: Iterable) -> None:
+def forget(paths) -> None:
     for p in paths:
         _temporaries.discard(str(p))
 
 
 def remove_temporaries() -> None:
+    import shutil
+    from pathlib import Path
+
     for p in list(_temporaries):
         with contextlib.suppress(OSError):
             q = Path(p)

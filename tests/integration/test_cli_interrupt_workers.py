@@ -193,10 +193,12 @@ def test_ctrl_c_of_a_study_mid_run_and_in_its_teardown(tmp_path, executor):
                           "-o", "out"])
         try:
             if phase == "mid-run":
-                run.wait_for(lambda: (run.cwd / "out" / "results.sqlite").exists())
+                store = run.cwd / "out" / "results.sqlite"
+                run.wait_for(store.exists)
                 time.sleep(1.0)
             else:
-                run.wait_for(lambda: run.out.stat().st_size > 0)
+                out = run.out
+                run.wait_for(lambda: out.stat().st_size > 0)  # noqa: B023 - used at once
             run.ctrl_c()
             rc, err = run.finish()
             if phase == "teardown" and rc == 0:  # Dask's teardown is over before the print

@@ -64,7 +64,7 @@ def test_joblib_workers_ignore_ctrl_c_watch_their_parent_and_end_with_the_pool()
     states = ex.ordered(ex.get("joblib", 2), _worker_state, range(8))
     workers = {s[0] for s in states}
     assert os.getpid() not in workers
-    for pid, ppid, pgid, handler, watched in states:
+    for _pid, ppid, pgid, handler, watched in states:
         assert ppid == os.getpid() and watched
         assert handler == signal.SIG_IGN
         assert pgid != os.getpgid(0)
