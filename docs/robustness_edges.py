@@ -348,6 +348,9 @@ def main(argv: list[str] | None = None) -> int:
                     action="append",
                     help="run only these parts (repeatable)")
     a = ap.parse_args(argv)
+    # a sweep started in the background (``cmd &``, nohup) has SIGINT ignored, and so would
+    # its commands (they keep an inherited SIG_IGN): they start with the default here
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     py = [sys.executable, "-m", "aeroshell.cli"]
     commands = {
         "size": (py + ["size", "msl", "--workers", "2", "-o", "out", "--no-progress"], "size"),

@@ -49,12 +49,19 @@ def interrupted() -> bool:
 
 
 def install(hard_exit: bool = False):
-    """Install the handler (main thread only); returns a token for :func:`uninstall`."""
+    """Install the handler (main thread only); returns a token for :func:`uninstall`.
+
+    A process started with SIGINT ignored keeps ignoring it (the Unix convention).
+    """
     if threading.current_thread() is not threading.main_thread():
         return None
     previous = signal.getsignal(signal.SIGINT)
     _state.update(hits=0, done=False, hard_exit=bool(hard_exit), watchdog=False, handled=False,
                   main=threading.main_thread().ident)
+    if previous is signal.SIG_IGN:
+        # started with Ctrl-C ignored (``nohup``, ``cmd &`` in a script): it stays ignored,
+        # as the interpreter itself leaves it (and the workers inherit that)
+        return previous
     signal.signal(signal.SIGINT, _handler)
     if sys.unraisablehook is not _quiet_unraisable:
         _state["unraisable"] = sys.unraisablehook

@@ -4,6 +4,8 @@ unraisable exception still is."""
 
 from __future__ import annotations
 
+import signal
+import subprocess
 import sys
 from types import SimpleNamespace
 
@@ -33,3 +35,16 @@ def test_a_ctrl_c_in_a_callback_is_quiet_and_other_errors_are_not(capsys):
         _interrupt.uninstall(token)
     assert sys.unraisablehook is hook  # the hook it replaced is back
     sys.unraisablehook = original
+
+
+def test_a_process_started_with_ctrl_c_ignored_keeps_ignoring_it():
+    """``nohup`` or ``cmd &`` in a script start a command with SIGINT ignored: install()
+    leaves it so (as the interpreter does), and the workers inherit it."""
+    code = ("import signal; from aeroshell.commands import _interrupt; "
+            "token = _interrupt.install(hard_exit=True); "
+            "print(signal.getsignal(signal.SIGINT) is signal.SIG_IGN, token is signal.SIG_IGN)")
+    ignored = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    assert ignored.stdout.split() == ["True", "True"], ignored.stderr
+    default = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert default.stdout.split() == ["False", "False"], default.stderr
