@@ -326,6 +326,53 @@ def table(title: str, rows: list[Trial], kill: bool = False) -> str:
     return "\n".join(lines)
 
 
+def _busy(x: int) -> float:
+    s = 0.0
+    for i in range(2000):
+        s += i * x
+    return s
+
+
+def bench(n: int = 4000, reps: int = 5) -> str:
+    """Per-task cost of the pool: ``n`` small tasks (~0.1 ms each) through joblib's plain loky
+    backend and through :class:`sizing.executors.JoblibExecutor` (its initialiser: SIGINT
+    ignored, parent watch; workers in their own process group), best and median of ``reps``
+    warm runs each, both pools twice in turn (the machine's load drifts), in this process."""
+    sys.path.insert(0, str(ROOT))
+    from joblib import Parallel, delayed
+
+    from sizing import executors as ex
+
+    def plain(items):
+        par = Parallel(n_jobs=2, backend="loky", return_as="generator_unordered")
+        return list(par(delayed(_busy)(i) for i in items))
+
+    def ours(items):
+        return list(ex.get("joblib", 2).map(_busy, items))
+
+    rows = []
+    items = list(range(n))
+    for name, run in (("joblib, plain loky backend", plain),
+                      ("sizing.executors.JoblibExecutor", ours)) * 2:  # twice, in turn
+        run(items[:100])  # start and warm the pool
+        times = []
+        for _ in range(reps):
+            t0 = time.perf_counter()
+            run(items)
+            times.append(time.perf_counter() - t0)
+        times.sort()
+        best, median = 1e6 * times[0] / n, 1e6 * times[len(times) // 2] / n
+        rows.append(f"| {name} | {best:.0f} | {median:.0f} |")
+        ex.shutdown()
+        from joblib.externals.loky import get_reusable_executor
+
+        get_reusable_executor().shutdown(wait=True)
+    return "\n".join([f"**Pool speed: {n} tasks of ~0.1 ms on 2 workers, {reps} warm runs, "
+                      f"each pool twice in turn**", "",
+                      "| pool | best (µs per task) | median (µs per task) |", "|---|---|---|",
+                      *rows, ""])
+
+
 def _cpu() -> str:
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -344,7 +391,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="SIGINT times of study --executor dask (0: none)")
     ap.add_argument("--startup-points", type=int, default=12,
                     help="SIGINT times of size in its first moments, every 20 ms from 0 s")
-    ap.add_argument("--only", choices=["startup", "size", "study", "kill", "dask"],
+    ap.add_argument("--only", choices=["startup", "size", "study", "kill", "dask", "bench"],
                     action="append",
                     help="run only these parts (repeatable)")
     a = ap.parse_args(argv)
@@ -359,13 +406,16 @@ def main(argv: list[str] | None = None) -> int:
                        "out"], "study"),
     }
     parts = a.only or (["startup"] if a.startup_points else []) + ["size", "study", "kill"] + (
-        ["dask"] if a.dask_points else [])
+        ["dask"] if a.dask_points else []) + ["bench"]
     load = os.getloadavg()[0]
     print(f"CPU: {_cpu()} ({os.cpu_count()} logical cores), load average {load:.1f} at the "
           f"start; command `python docs/robustness_edges.py --points {a.points} --kills "
           f"{a.kills} --dask-points {a.dask_points} --startup-points {a.startup_points}`\n")
     lengths = {}
     for part in parts:
+        if part == "bench":
+            print(bench(), flush=True)
+            continue
         if part == "startup":  # the interpreter's start and the first imports
             cmd, kind = commands["size"]
             rows = [trial(cmd, kind, round(0.02 * i, 2)) for i in range(a.startup_points)]

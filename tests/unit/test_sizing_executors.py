@@ -68,6 +68,8 @@ def test_joblib_workers_ignore_ctrl_c_watch_their_parent_and_end_with_the_pool()
         assert ppid == os.getpid() and watched
         assert handler == signal.SIG_IGN
         assert pgid != os.getpgid(0)
+    reused = {s[0] for s in ex.ordered(ex.get("joblib", 2), _worker_state, range(8))}
+    assert reused <= workers  # the next map (a GA's next generation) reuses the warm workers
     ex.shutdown()
     assert not any(_alive(pid) for pid in workers)
     ex.shutdown()  # no pool: nothing to do
