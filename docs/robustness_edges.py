@@ -1,15 +1,19 @@
 """Ctrl-C and SIGKILL with workers: the sweep behind docs/robustness.md, "Ctrl-C and SIGKILL
 with workers" (issue 18, rows 10 and 11).
 
-``python docs/robustness_edges.py [--points 30] [--kills 5] [--dask-points 0] > sweep.md``
+``python docs/robustness_edges.py [--points 30] [--kills 5] [--dask-points 0]
+[--startup-points 12] [--only PART] > sweep.md``
 
 For each command (``aeroshell size msl --workers 2 -o DIR`` and ``aeroshell study FILE
---workers 2 -o DIR`` on a small GA study, :data:`SMALL_STUDY`) one normal run is timed first;
-then ``--points`` runs each get SIGINT at a time spread from 0 s to past the end of that normal
-run (evenly, plus a sixth of them packed into its last 0.6 s, where the result is printed and
-the pools are closed). The SIGINT goes to the command's whole process group, as a terminal's
-Ctrl-C does (the workers get it too). ``--kills`` runs of the study get SIGKILL (the parent
-only) while cases run. ``--dask-points`` adds a sweep of ``study FILE --executor dask``.
+--workers 2 -o DIR`` on a small GA study, :data:`SMALL_STUDY`) three normal runs are timed
+first; then ``--points`` runs each get SIGINT at a time spread from 0 s to 15 % past the median
+of those (evenly, plus a fifth of them aimed at the teardown: 0 s to 0.08 s after the result
+is printed, while the pools are closed). ``--startup-points`` runs of ``size`` get it in their
+first moments (every 20 ms). The SIGINT goes to the command's whole process group, as a
+terminal's Ctrl-C does (the workers, in process groups of their own, do not get it).
+``--kills`` runs of the study get SIGKILL (the parent only) while cases run, then the study
+is run again on the same folder. ``--dask-points`` adds a sweep of ``study FILE --executor
+dask``. The last part compares the pool's speed with joblib's plain loky backend.
 
 Each command runs in its own session (``start_new_session``) with its own empty folder and
 ``TMPDIR``; after it exits, the processes still in its session are counted (the workers and
@@ -85,6 +89,7 @@ class Trial:
     after_result: float | None = None  #: the signal was sent this long after the result
     printed: float | None = None  #: seconds from the start until stdout got its first bytes
     rerun: str = ""  #: after a SIGKILL: what a rerun on the same folder did
+    after_workers: float | None = None  #: the signal was sent this long after the workers
     stderr: str = ""  #: the command's whole stderr
 
 
@@ -92,6 +97,7 @@ def _env(tmpdir: Path) -> dict:
     env = dict(os.environ)
     env["PYTHONPATH"] = os.pathsep.join(p for p in (str(ROOT), env.get("PYTHONPATH")) if p)
     env["TMPDIR"] = str(tmpdir)
+    env["PYTHONUNBUFFERED"] = "1"  # stdout as on a terminal: the result shows when printed
     env.pop("JOBLIB_TEMP_FOLDER", None)
     return env
 
@@ -173,12 +179,36 @@ def _leftovers(cwd: Path, tmpdir: Path, kind: str, shm_before: set[str], pid: in
     return ", ".join(bad) if bad else "none"
 
 
+def _exiting(pid: int) -> bool:
+    """The process has begun to exit (PF_EXITING in /proc/PID/stat, or a zombie): a signal
+    sent now finds a process that has already called exit, whose kernel teardown of a large
+    address space can take some 10 ms more."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return True
+    fields = stat[stat.rindex(")") + 2:].split()
+    return fields[0] in ("Z", "X") or bool(int(fields[6]) & 0x4)
+
+
+def _loky_workers(sid: int) -> int:
+    n = 0
+    for pid in session(sid):
+        try:
+            n += b"popen_loky" in Path(f"/proc/{pid}/cmdline").read_bytes()
+        except OSError:
+            pass
+    return n
+
+
 def trial(cmd: list[str], kind: str, when: float | None, sig: int = signal.SIGINT,
-          after_result: float | None = None, rerun: bool = False) -> Trial:
+          after_result: float | None = None, rerun: bool = False,
+          after_workers: float | None = None) -> Trial:
     """Run ``cmd`` in a fresh folder and session; send ``sig`` ``when`` s after the start, or
     ``after_result`` s after the command printed its result (its first bytes on stdout: the
-    teardown), SIGINT to the process group, SIGKILL to the command only. ``rerun``: after the
-    trial, run ``cmd`` again on the same folder (``--json``) and say what it did."""
+    teardown), or ``after_workers`` s after its two loky workers are up (computing), SIGINT to
+    the process group, SIGKILL to the command only. ``rerun``: after the trial, run ``cmd``
+    again on the same folder (``--json``) and say what it did."""
     base = Path(tempfile.mkdtemp(prefix="robustness-edges-"))
     cwd, tmpdir, logs = base / "run", base / "run" / "tmp", base / "logs"
     for d in (cwd, tmpdir, logs):
@@ -196,10 +226,14 @@ def trial(cmd: list[str], kind: str, when: float | None, sig: int = signal.SIGIN
                 time.sleep(0.002)
             printed = time.monotonic() - t0
             when = printed + after_result
+        if after_workers is not None:
+            while proc.poll() is None and _loky_workers(proc.pid) < 2:
+                time.sleep(0.01)
+            when = time.monotonic() - t0 + after_workers
         if when is not None:
             while time.monotonic() - t0 < when and proc.poll() is None:
                 time.sleep(0.002)
-            if proc.poll() is not None:
+            if proc.poll() is not None or _exiting(proc.pid):
                 ended_first = True
             elif sig == signal.SIGKILL:
                 os.kill(proc.pid, sig)
@@ -243,14 +277,15 @@ def trial(cmd: list[str], kind: str, when: float | None, sig: int = signal.SIGIN
     if sig == signal.SIGKILL and isinstance(rc, int) and rc < 0:
         rc = f"killed ({signal.Signals(-rc).name})"
     return Trial(when, rc, _last_line(text), "Traceback" in text, left_2, left_10, files,
-                 gone_after, t_exit - t0, ended_first, after_result, printed, again, text)
+                 gone_after, t_exit - t0, ended_first, after_result, printed, rerun=again,
+                 stderr=text, after_workers=after_workers)
 
 
 def _times(length: float, n: int) -> list[tuple[float | None, float | None]]:
     """``n`` signals: ``(when, after_result)``. Most are spread evenly from 0 s to 15 % past
-    ``length`` (a normal run's length); a fifth (at least three) are aimed at the teardown,
-    0 s to 0.15 s after the result is printed (when the pools are closed and the exit handlers
-    run), which a fixed time hits only by luck."""
+    ``length`` (the median of three normal runs); a fifth (at least three) are aimed at the
+    teardown, 0 s to 0.08 s after the result is printed (when the pools are closed and the exit
+    handlers run), which a fixed time hits only by luck."""
     k = max(3, n // 5)
     even = [(round(1.15 * length * i / (n - k - 1), 2), None) for i in range(n - k)]
     late = [0.0, 0.005, 0.01, 0.02, 0.04, 0.08, 0.15, 0.3][:k]
@@ -286,14 +321,17 @@ def table(title: str, rows: list[Trial], kill: bool = False) -> str:
     lines = [f"**{title}**", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         if r.after_result is not None:
-            when = (f"result + {r.after_result:.2f}"
+            when = (f"result + {r.after_result:.3f}"
                     + (f" ({r.printed + r.after_result:.2f})" if r.printed is not None else ""))
         else:
             when = "none" if r.when is None else f"{r.when:.2f}"
         if r.ended_first:
             when += " (after the end)"
+        if r.after_workers is not None:
+            when = f"workers up + {r.after_workers:.2f} ({r.when:.2f})"
         if kill:
-            gone = f"{r.gone_after:.2f}" if r.gone_after is not None else "> 60"
+            gone = ("-" if r.ended_first else
+                    f"{r.gone_after:.2f}" if r.gone_after is not None else "> 60")
             cells = [when, str(r.rc), gone, "yes" if r.traceback else "no", str(r.left_2s),
                      str(r.left_10s), _cell(r.files, 90), r.rerun]
         else:
@@ -306,9 +344,10 @@ def table(title: str, rows: list[Trial], kill: bool = False) -> str:
     files = sum(_bad_files(r, kill) for r in rows)
     tb = sum(r.traceback for r in rows)
     if kill:
-        gone = [r.gone_after for r in rows if r.gone_after is not None]
+        gone = [r.gone_after for r in sent if r.gone_after is not None]
         worst = f"{max(gone):.2f} s" if gone else "-"
-        summary = (f"{len(rows)} trials, {tb} tracebacks, {len(rows) - len(gone)} with a worker "
+        summary = (f"{len(rows)} trials ({len(rows) - len(sent)} after the command had ended), "
+                   f"{tb} tracebacks, {len(sent) - len(gone)} with a worker "
                    f"alive 60 s after the SIGKILL, {orphans} with orphans 2 s after it, session "
                    f"empty within {worst} of the SIGKILL at worst, {files} with leftover files "
                    f"besides the store's journal and lock")
@@ -425,20 +464,22 @@ def main(argv: list[str] | None = None) -> int:
             continue
         name = "study" if part == "kill" else part
         cmd, kind = commands[name]
-        if name not in lengths:
-            normal = trial(cmd, kind, None)
-            lengths[name] = normal.elapsed
-            print(f"`{' '.join(['aeroshell'] + cmd[3:])}`: a normal run takes "
-                  f"{normal.elapsed:.1f} s (exit {normal.rc}, processes left after 2 s "
-                  f"{normal.left_2s}, leftover files {normal.files})\n", flush=True)
+        if name not in lengths:  # the median of three normal runs (the load drifts)
+            normal = sorted((trial(cmd, kind, None) for _ in range(3)), key=lambda r: r.elapsed)
+            lengths[name] = normal[1].elapsed
+            print(f"`{' '.join(['aeroshell'] + cmd[3:])}`: three normal runs take "
+                  f"{', '.join(f'{r.elapsed:.1f}' for r in normal)} s (exit "
+                  f"{', '.join(str(r.rc) for r in normal)}; processes left after 2 s "
+                  f"{sum(r.left_2s for r in normal)}; leftover files "
+                  f"{', '.join(r.files for r in normal)})\n", flush=True)
         length = lengths[name]
         if part == "kill":
-            # SIGKILL while cases run: from 30 % to 85 % of a normal run
-            times = [round(length * (0.3 + 0.55 * i / max(1, a.kills - 1)), 2)
-                     for i in range(a.kills)]
-            rows = [trial(cmd, kind, t, signal.SIGKILL, rerun=True) for t in times]
-            print(table(f"SIGKILL of `aeroshell study study.toml --workers 2 -o out` "
-                        f"({a.kills} trials)", rows, kill=True), flush=True)
+            # SIGKILL while cases run: 0 s to 2 s after the two workers are up
+            offsets = [round(2.0 * i / max(1, a.kills - 1), 2) for i in range(a.kills)]
+            rows = [trial(cmd, kind, None, signal.SIGKILL, rerun=True, after_workers=d)
+                    for d in offsets]
+            print(table(f"SIGKILL of `aeroshell study study.toml --workers 2 -o out` while "
+                        f"its workers compute ({a.kills} trials)", rows, kill=True), flush=True)
             continue
         n = a.dask_points if part == "dask" else a.points
         rows = [trial(cmd, kind, t, after_result=d) for t, d in _times(length, n)]

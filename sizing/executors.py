@@ -194,6 +194,22 @@ def shutdown(wait: bool = True) -> None:
         _POOL_OWNER.clear()
 
 
+def remove_pool_folders() -> None:
+    """Remove the temporary folders joblib made for the pool's memory-mapped arguments
+    (``joblib_memmapping_folder_PID_...`` in ``/dev/shm`` or the temporary folder) now: after
+    a Ctrl-C killed the workers, before the process ends with ``os._exit`` (joblib would remove
+    them in its exit handler, which does not run then)."""
+    import shutil
+
+    module = sys.modules.get("joblib.externals.loky.reusable_executor")
+    pool = getattr(module, "_executor", None)
+    manager = getattr(pool, "_temp_folder_manager", None)
+    if manager is None or _POOL_OWNER.get("pid") != os.getpid():
+        return
+    for folder in list(getattr(manager, "_cached_temp_folders", {}).values()):
+        shutil.rmtree(folder, ignore_errors=True)
+
+
 #: The process whose ``map`` started loky's pool (a forked child must not stop its parent's).
 _POOL_OWNER: dict[str, int] = {}
 

@@ -251,4 +251,8 @@ def kill_workers() -> int:
         with contextlib.suppress(OSError):
             os.kill(pid, signal.SIGKILL)
             killed += 1
+    executors = sys.modules.get("sizing.executors")
+    if executors is not None:  # joblib's folders for the pool, removed by no exit handler now
+        with contextlib.suppress(Exception):
+            executors.remove_pool_folders()
     return killed
