@@ -95,9 +95,10 @@ PARENT_WATCH_PERIOD = 0.2
 def _worker_start(parent: int) -> None:
     """loky worker initialiser: ignore Ctrl-C, and end with the parent process.
 
-    A terminal's Ctrl-C reaches the whole process group; the parent alone decides (it stops
-    the pool, :mod:`aeroshell.commands._interrupt`), so a worker never prints its own
-    ``KeyboardInterrupt``. A daemon thread compares ``os.getppid()`` with ``parent`` every
+    The parent alone decides what a Ctrl-C does (it stops the pool,
+    :mod:`aeroshell.commands._interrupt`); a worker that gets one anyway (where it is not in a
+    process group of its own, :func:`own_group_spawns`, or from ``kill -INT``) never prints its
+    own ``KeyboardInterrupt``. A daemon thread compares ``os.getppid()`` with ``parent`` every
     :data:`PARENT_WATCH_PERIOD` s: once the parent is gone (SIGKILL, a crash) the worker is
     re-parented and ends at once, whatever it was computing (what it computed would be lost:
     nobody is left to store it). A worker whose parent died while it was starting ends here.
