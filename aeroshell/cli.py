@@ -110,10 +110,10 @@ def _finish(rc: int) -> None:
     one line), never a ``KeyboardInterrupt`` traceback from an exit handler.
 
     The worker pool is stopped first (:func:`sizing.executors.shutdown`: its idle workers are
-    killed and its threads joined, ~0.1 s), then the interpreter's exit handlers run here (a Ctrl-C inside one
-    is quiet, :func:`aeroshell.commands._interrupt._quiet_unraisable`, and seen afterwards),
-    then the process ends without the interpreter's own slow teardown; every output was
-    committed before the command returned.
+    killed and its threads joined, ~0.1 s), then the interpreter's exit handlers run here (a
+    Ctrl-C inside one is quiet, :func:`aeroshell.commands._interrupt._quiet_unraisable`, and
+    seen afterwards), then the process ends without the interpreter's own slow teardown; every
+    output was committed before the command returned.
     """
     import atexit
 
