@@ -5,15 +5,16 @@ with workers" (issue 18, rows 10 and 11).
 [--startup-points 12] [--only PART] > sweep.md``
 
 For each command (``aeroshell size msl --workers 2 -o DIR`` and ``aeroshell study FILE
---workers 2 -o DIR`` on a small GA study, :data:`SMALL_STUDY`) three normal runs are timed
-first; then ``--points`` runs each get SIGINT at a time spread from 0 s to 15 % past the median
-of those (evenly, plus a fifth of them aimed at the teardown: 0 s to 0.08 s after the result
-is printed, while the pools are closed). ``--startup-points`` runs of ``size`` get it in their
-first moments (every 20 ms). The SIGINT goes to the command's whole process group, as a
-terminal's Ctrl-C does (the workers, in process groups of their own, do not get it).
-``--kills`` runs of the study get SIGKILL (the parent only) while cases run, then the study
-is run again on the same folder. ``--dask-points`` adds a sweep of ``study FILE --executor
-dask``. The last part compares the pool's speed with joblib's plain loky backend.
+--workers 2 -o DIR`` on a small GA study, :data:`SMALL_STUDY`) a first run warms the caches
+and three normal runs are timed; then ``--points`` runs each get SIGINT at a time spread from
+0 s to 15 % past the shortest of those (evenly, plus a fifth of them aimed at the teardown:
+0 s to 0.08 s after the result is printed, while the pools are closed). ``--startup-points``
+runs of ``size`` get it in their first moments (every 20 ms). The SIGINT goes to the
+command's whole process group, as a terminal's Ctrl-C does (the workers, in process groups
+of their own, do not get it). ``--kills`` runs of the study get SIGKILL (the parent only)
+while cases run, then the study is run again on the same folder. ``--dask-points`` adds a
+sweep of ``study FILE --executor dask``. The last part compares the pool's speed with
+joblib's plain loky backend.
 
 Each command runs in its own session (``start_new_session``) with its own empty folder and
 ``TMPDIR``; after it exits, the processes still in its session are counted (the workers and
@@ -283,7 +284,7 @@ def trial(cmd: list[str], kind: str, when: float | None, sig: int = signal.SIGIN
 
 def _times(length: float, n: int) -> list[tuple[float | None, float | None]]:
     """``n`` signals: ``(when, after_result)``. Most are spread evenly from 0 s to 15 % past
-    ``length`` (the median of three normal runs); a fifth (at least three) are aimed at the
+    ``length`` (the shortest of three normal runs); a fifth (at least three) are aimed at the
     teardown, 0 s to 0.08 s after the result is printed (when the pools are closed and the exit
     handlers run), which a fixed time hits only by luck."""
     k = max(3, n // 5)
@@ -362,6 +363,11 @@ def table(title: str, rows: list[Trial], kill: bool = False) -> str:
                    f"orphans after 2 s, {files} with leftover files; ended within {worst} of "
                    f"the signal at worst")
     lines += ["", f"Summary: {summary}.", ""]
+    shown = [r for r in rows if r.traceback][:3]
+    for r in shown:  # what the tracebacks were: the last lines of stderr
+        tail = [ln.rstrip() for ln in re.split(r"[\r\n]", r.stderr) if ln.strip()][-14:]
+        lines += [f"stderr of the trial at {r.when:.2f} s (its last {len(tail)} lines):", "",
+                  "```", *tail, "```", ""]
     return "\n".join(lines)
 
 
@@ -464,10 +470,12 @@ def main(argv: list[str] | None = None) -> int:
             continue
         name = "study" if part == "kill" else part
         cmd, kind = commands[name]
-        if name not in lengths:  # the median of three normal runs (the load drifts)
+        if name not in lengths:  # a first run warms the caches; the shortest of three more
+            warm = trial(cmd, kind, None)
             normal = sorted((trial(cmd, kind, None) for _ in range(3)), key=lambda r: r.elapsed)
-            lengths[name] = normal[1].elapsed
-            print(f"`{' '.join(['aeroshell'] + cmd[3:])}`: three normal runs take "
+            lengths[name] = normal[0].elapsed
+            print(f"`{' '.join(['aeroshell'] + cmd[3:])}`: a first run takes {warm.elapsed:.1f} s "
+                  f"(exit {warm.rc}), three more take "
                   f"{', '.join(f'{r.elapsed:.1f}' for r in normal)} s (exit "
                   f"{', '.join(str(r.rc) for r in normal)}; processes left after 2 s "
                   f"{sum(r.left_2s for r in normal)}; leftover files "
