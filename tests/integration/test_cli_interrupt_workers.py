@@ -146,6 +146,10 @@ def test_ctrl_c_while_the_workers_compute_leaves_no_process_and_no_file(tmp_path
         _assert_interrupted(rc, err)
         assert _wait_empty(run.sid, GONE_WITHIN) == []
         assert sorted(p.name for p in run.cwd.iterdir()) == ["study.toml"]
+        shm = Path("/dev/shm")  # joblib's memmapping folders, loky's semaphores: named by pid
+        if shm.is_dir():
+            assert [n.name for n in shm.iterdir()
+                    if f"_{run.sid}_" in n.name or f"-{run.sid}-" in n.name] == []
     finally:
         run.cleanup()
 
