@@ -48,6 +48,12 @@ def interrupted() -> bool:
     return _state["hits"] > 0
 
 
+def ends_process() -> bool:
+    """True in the console (not in a test calling ``main(argv)``): a Ctrl-C ends the process
+    at once with ``os._exit``, so a command need not tidy up what dies with it."""
+    return bool(_state["hard_exit"]) and not _state["done"]
+
+
 def install(hard_exit: bool = False):
     """Install the handler (main thread only); returns a token for :func:`uninstall`.
 

@@ -119,14 +119,26 @@ def run(args) -> int:
         scratch = tempfile.mkdtemp(prefix="aeroshell-dask-")
         _interrupt.remember([scratch])
         opts["local_directory"] = scratch
+    from aeroshell.commands import _interrupt
+
     ex = executors.get(kind, workers, **opts)
+    ending = False
     try:
         if scheduler is not None:
             ex.connect()  # an unreachable scheduler is one line before any case or file
         summary = srun.run(s, folder, ex, retry_failed=args.retry_failed,
                            progress=not args.json, restart=args.restart)
+    except KeyboardInterrupt:
+        # the console ends now (aeroshell.cli): its workers are killed first, and the cluster
+        # is not closed around them (a Dask worker that outlives its scheduler by a moment
+        # logs a lost heartbeat with a traceback)
+        ending = _interrupt.ends_process()
+        if ending:
+            _interrupt.kill_workers()
+        raise
     finally:
-        ex.close()
+        if not ending:
+            ex.close()
         if scratch is not None:
             import shutil
 
