@@ -71,10 +71,11 @@ def main(argv: list[str] | None = None) -> int:
     """
     from aeroshell.commands import _interrupt
 
-    token = _interrupt.install(hard_exit=argv is None)
-    if argv is None:
-        _interrupt.quiet_trackers()
-    try:
+    token = None
+    try:  # a Ctrl-C while the handler is being installed is already an interrupt
+        token = _interrupt.install(hard_exit=argv is None)
+        if argv is None:
+            _interrupt.quiet_trackers()
         rc = _main(argv)
         if argv is None and _interrupt.was_handled():  # Ctrl-C ended the live viewer:
             _exit_now(rc)  # everything is written; skip the slow interpreter teardown
