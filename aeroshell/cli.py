@@ -69,10 +69,10 @@ def main(argv: list[str] | None = None) -> int:
     output that cannot be written (any ``OSError``, naming the path), 130 on Ctrl-C (no
     traceback, no partial file; see :mod:`aeroshell.commands._interrupt`).
     """
-    from aeroshell.commands import _interrupt
-
     token = None
-    try:  # a Ctrl-C while the handler is being installed is already an interrupt
+    try:  # a Ctrl-C from here on is an interrupt (the import below takes a few ms)
+        from aeroshell.commands import _interrupt
+
         token = _interrupt.install(hard_exit=argv is None)
         if argv is None:
             _interrupt.quiet_trackers()
@@ -85,11 +85,14 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         return _interrupted(argv)
     except BaseException:
-        if _interrupt.interrupted():  # e.g. a module left half-imported by the Ctrl-C
+        handler = sys.modules.get("aeroshell.commands._interrupt")
+        if handler is not None and handler.interrupted():  # e.g. a module left half-imported
             return _interrupted(argv)
         raise
     finally:
-        _interrupt.uninstall(token)
+        handler = sys.modules.get("aeroshell.commands._interrupt")
+        if handler is not None:
+            handler.uninstall(token)
 
 
 def _interrupted(argv) -> int:
