@@ -327,20 +327,22 @@ class Store:
         """Close the database (checkpointed, journal back to DELETE: no -wal/-shm left) and
         release the lock; the store is unusable afterwards."""
         db, self._db = self._db, None
-        if db is not None:
-            try:
-                if self._lock_fd is not None:  # the writer: fold the log into the file
-                    db.execute("PRAGMA wal_checkpoint(TRUNCATE)")
-                    db.execute("PRAGMA journal_mode=DELETE")
-            except sqlite3.Error:
-                pass  # another reader still has it open (it removes the log itself), or full
-            finally:
-                db.close()
-        fd, self._lock_fd = self._lock_fd, None
-        if fd is not None:
-            with contextlib.suppress(OSError):
-                os.unlink(self.path.parent / LOCKNAME)  # still held: nobody else has it
-            os.close(fd)
+        try:
+            if db is not None:
+                try:
+                    if self._lock_fd is not None:  # the writer: fold the log into the file
+                        db.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+                        db.execute("PRAGMA journal_mode=DELETE")
+                except sqlite3.Error:
+                    pass  # another reader still has it open (it removes the log), or full
+                finally:
+                    db.close()
+        finally:  # also when a Ctrl-C lands in the checkpoint: no lock file left behind
+            fd, self._lock_fd = self._lock_fd, None
+            if fd is not None:
+                with contextlib.suppress(OSError):
+                    os.unlink(self.path.parent / LOCKNAME)  # still held: nobody else has it
+                os.close(fd)
 
     def __enter__(self) -> Store:
         return self
