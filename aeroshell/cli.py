@@ -2,7 +2,7 @@
 
 Each sub-command lives in its own module under :mod:`aeroshell.commands` and exposes
 ``add_parser(subparsers)`` and ``run(args) -> int``. Errors from bad input are
-``ValueError`` (or :class:`UsageError`); they are printed as one line and the process
+``ValueError`` (or :class:`aeroshell._parser.UsageError`); they are printed as one line and the process
 exits with status 2, without a traceback and without writing a partial file.
 
 Start-up rule: **command modules import only the standard library at module top** (and
@@ -16,119 +16,24 @@ listed in :data:`COMMANDS`, so one heavy import at a module top slows down every
 
 from __future__ import annotations
 
-import argparse
-import importlib
-import re
 import sys
-import warnings
+
+# Nothing else at the top: the Ctrl-C handler (:func:`main`) is installed a millisecond after
+# the interpreter starts this module, so that a Ctrl-C during the imports that follow is an
+# interrupt (exit 130, one line) rather than a KeyboardInterrupt traceback.
 
 #: Sub-command modules, in the order ``aeroshell --help`` lists them.
 COMMANDS = ["demo", "mesh", "aero", "trim", "areas", "calibrate", "view", "heat", "fly", "size",
             "study", "report"]
 
 
-class UsageError(ValueError):
-    """Bad command-line input (exit status 2)."""
+def build_parser():
+    """The ``argparse`` parser of every sub-command (:mod:`aeroshell._parser`: defaults shown,
+    no Sphinx markup, one-line errors, ``--version``)."""
+    import importlib
 
+    from aeroshell._parser import _Parser, _Version
 
-#: Sphinx roles of the docstrings that serve as descriptions (``:mod:`aeroshell.aero.flow```...).
-_ROLE = re.compile(r":(?:py:)?(?:mod|func|class|data|meth|attr|exc|obj|ref|doc|const):"
-                   r"`~?([^`<]*?)(?:\s*<[^`>]*>)?`")
-#: A literal ````x````; when two or more spaces follow (a column of a flag table) the four
-#: backquotes go into the spaces, so that the next column stays where it was.
-_LITERAL = re.compile(r"``([^`]+)``( {2,})?")
-
-
-def plain_text(text: str) -> str:
-    """Help text without Sphinx markup: ``:mod:`aeroshell.aero.flow``` -> ``aeroshell.aero.flow``, a
-    double- backquoted literal -> its text (the docstrings of the commands are their
-    descriptions)."""
-    text = _ROLE.sub(lambda m: m.group(1), text)
-    return _LITERAL.sub(lambda m: m.group(1) + (m.group(2) + "    " if m.group(2) else ""), text)
-
-
-def default_text(value) -> str:
-    """A default as ``--help`` shows it: ``1.29``, ``-30:60:1``, ``inf``, ``a,b``."""
-    if isinstance(value, float):
-        return f"{value:g}"
-    if isinstance(value, list | tuple):
-        return ",".join(default_text(v) for v in value)
-    return str(value)
-
-
-def _shown(help_text: str, value) -> bool:
-    """Whether an option's help already gives its default (``[x]``, ``default x``)."""
-    t = re.escape(default_text(value))
-    return re.search(rf"(\[|\[default:? |default:? |default is |= ){t}(\]|\)|,|;|\s|$)",
-                     help_text) is not None
-
-
-class _DefaultsShown:
-    """Formatter mixin: every option with a default shows it (``[x]`` added to its help when
-    the help does not already say it); flags (``store_true``), empty lists and hidden options
-    are left alone."""
-
-    def _get_help_string(self, action):
-        text = action.help or ""
-        d = action.default
-        if (text == argparse.SUPPRESS or d is None or d is argparse.SUPPRESS
-                or isinstance(d, bool) or (isinstance(d, list | tuple) and not d)
-                or action.nargs == 0 or _shown(text, d)):
-            return text
-        return f"{text} [{default_text(d).replace('%', '%%')}]"  # help is a %-template
-
-
-def _formatter(base: type) -> type:
-    if issubclass(base, _DefaultsShown):
-        return base
-    return type(f"DefaultsShown{base.__name__}", (_DefaultsShown, base), {})
-
-
-class _Parser(argparse.ArgumentParser):
-    def __init__(self, *args, **kwargs):
-        kwargs["formatter_class"] = _formatter(kwargs.get("formatter_class",
-                                                          argparse.HelpFormatter))
-        super().__init__(*args, **kwargs)
-
-    def error(self, message: str) -> None:  # one line, exit 2
-        # main prints "aeroshell: error: ": name the sub-command only ("aero: argument ...")
-        where = self.prog.split(" ", 1)[1] if " " in self.prog else ""
-        opt = re.match(r"argument (-[^:/ ]+)", message)
-        if opt and message.endswith("expected one argument"):  # maybe a value began with "-"
-            message += (f" (a value that starts with '-' and is not a plain number needs the "
-                        f"= form: {opt.group(1)}=VALUE)")
-        raise UsageError(f"{where}: {message}" if where else message)
-
-    def format_help(self) -> str:
-        return plain_text(super().format_help())
-
-    def format_usage(self) -> str:
-        return plain_text(super().format_usage())
-
-
-def version() -> str:
-    """``aeroshell X.Y.Z``: the installed distribution's version."""
-    from importlib import metadata
-
-    try:
-        return f"aeroshell {metadata.version('aeroshell')}"
-    except metadata.PackageNotFoundError:  # pragma: no cover - a source tree, not installed
-        return "aeroshell (not installed: version unknown)"
-
-
-class _Version(argparse.Action):
-    """``--version``: print ``aeroshell X.Y.Z`` and exit 0 (the version read only then)."""
-
-    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS,
-                 help="print the version and exit"):
-        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
-
-    def __call__(self, parser, namespace, values, option_string=None):
-        print(version())
-        parser.exit(0)
-
-
-def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="aeroshell",
         description="Conceptual design of Mars entry vehicles (Steinfeldt et al., AIAA 2009).",
@@ -139,6 +44,20 @@ def build_parser() -> argparse.ArgumentParser:
         module = importlib.import_module(f"aeroshell.commands.{name}")
         module.add_parser(sub)
     return parser
+
+
+def plain_text(text: str) -> str:
+    """Help text without Sphinx markup (:func:`aeroshell._parser.plain_text`)."""
+    from aeroshell._parser import plain_text as plain
+
+    return plain(text)
+
+
+def default_text(value) -> str:
+    """A default as ``--help`` shows it (:func:`aeroshell._parser.default_text`)."""
+    from aeroshell._parser import default_text as text
+
+    return text(value)
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
@@ -153,32 +72,67 @@ def main(argv: list[str] | None = None) -> int:
     output that cannot be written (any ``OSError``, naming the path), 130 on Ctrl-C (no
     traceback, no partial file; see :mod:`aeroshell.commands._interrupt`).
     """
-    from aeroshell.commands import _interrupt
+    token = None
+    try:  # a Ctrl-C from here on is an interrupt (the import below takes a few ms)
+        from aeroshell.commands import _interrupt
 
-    token = _interrupt.install(hard_exit=argv is None)
-    try:
+        token = _interrupt.install(hard_exit=argv is None)
+        if argv is None:
+            _interrupt.quiet_trackers()
         rc = _main(argv)
         if argv is None and _interrupt.was_handled():  # Ctrl-C ended the live viewer:
             _exit_now(rc)  # everything is written; skip the slow interpreter teardown
+        if argv is None:
+            _finish(rc)  # the console's teardown, still under the Ctrl-C handler
         return rc
     except KeyboardInterrupt:
         return _interrupted(argv)
     except BaseException:
-        if _interrupt.interrupted():  # e.g. a module left half-imported by the Ctrl-C
+        handler = sys.modules.get("aeroshell.commands._interrupt")
+        if handler is not None and handler.interrupted():  # e.g. a module left half-imported
             return _interrupted(argv)
         raise
     finally:
-        _interrupt.uninstall(token)
+        handler = sys.modules.get("aeroshell.commands._interrupt")
+        if handler is not None:
+            handler.uninstall(token)
 
 
 def _interrupted(argv) -> int:
     from aeroshell.commands import _interrupt
 
     _interrupt.uninstall(None)
+    if argv is None:  # the console: no worker outlives the command, nor its scratch
+        _interrupt.kill_workers()
+        _interrupt.remove_temporaries()
     print("aeroshell: interrupted", file=sys.stderr)
     if argv is None:  # the console: end now, without waiting for worker threads
         _exit_now(130)
     return 130
+
+
+def _finish(rc: int) -> None:
+    """End the console process after a command that ran to its end, with the Ctrl-C handler
+    still installed: a Ctrl-C during this teardown is an interrupt like any other (exit 130,
+    one line), never a ``KeyboardInterrupt`` traceback from an exit handler.
+
+    The worker pool is stopped first (:func:`sizing.executors.shutdown`: its idle workers are
+    killed and its threads joined, ~0.1 s), then the interpreter's exit handlers run here (a
+    Ctrl-C inside one is quiet, :func:`aeroshell.commands._interrupt._quiet_unraisable`, and
+    seen afterwards), then the process ends without the interpreter's own slow teardown; every
+    output was committed before the command returned.
+    """
+    import atexit
+
+    from aeroshell.commands import _interrupt
+
+    executors = sys.modules.get("sizing.executors")
+    if executors is not None:
+        executors.shutdown()
+    atexit._run_exitfuncs()
+    if _interrupt.interrupted():
+        raise KeyboardInterrupt
+    _exit_now(rc)
 
 
 def _exit_now(rc: int) -> None:
@@ -195,6 +149,8 @@ def _exit_now(rc: int) -> None:
 
 
 def _main(argv: list[str] | None) -> int:
+    import warnings
+
     warnings.filterwarnings("ignore", message=".*zmq.eventloop.*")
     try:
         parser = build_parser()
@@ -227,6 +183,8 @@ def _one_line(exc: BaseException) -> str:
 
 def console() -> int:
     """The console script: :func:`main` with warnings shown as one line each."""
+    import warnings
+
     warnings.showwarning = _show_warning
     return main()
 

@@ -8,7 +8,10 @@ fatal).
 
 - :class:`SerialExecutor`: in this process, in order.
 - :class:`JoblibExecutor`: joblib's loky local processes; numba is held to one thread in each
-  worker (the workers are the parallelism).
+  worker (the workers are the parallelism). Each worker ignores Ctrl-C (the parent stops the
+  pool) and ends itself within :data:`PARENT_WATCH_PERIOD` of its parent's death (a SIGKILL
+  of the parent leaves no worker computing cases nobody will store); :func:`shutdown` stops
+  the pool (``aeroshell``'s console calls it before it exits).
 - Dask: the studies layer registers a ``dask.distributed`` executor under the name ``"dask"``
   with :func:`register` (a factory ``(workers, **options) -> executor`` with the same
   ``map``); nothing here imports dask or starts a cluster.
@@ -21,6 +24,7 @@ floor 5. The studies layer imports it from here and adds Dask.
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
@@ -84,11 +88,140 @@ def _single_threaded(payload):
     return _call(fn, item, catch)
 
 
+#: Seconds between two looks of a worker at its parent (one ``getppid`` call: nothing per task).
+PARENT_WATCH_PERIOD = 0.2
+
+
+def _worker_start(parent: int) -> None:
+    """loky worker initialiser: ignore Ctrl-C, and end with the parent process.
+
+    The parent alone decides what a Ctrl-C does (it stops the pool,
+    :mod:`aeroshell.commands._interrupt`); a worker that gets one anyway (where it is not in a
+    process group of its own, :func:`own_group_spawns`, or from ``kill -INT``) never prints its
+    own ``KeyboardInterrupt``. A daemon thread compares ``os.getppid()`` with ``parent`` every
+    :data:`PARENT_WATCH_PERIOD` s: once the parent is gone (SIGKILL, a crash) the worker is
+    re-parented and ends at once, whatever it was computing (what it computed would be lost:
+    nobody is left to store it). A worker whose parent died while it was starting ends here.
+    Its end closes its copy of loky's resource-tracker pipe: the tracker, once the parent and
+    every worker are gone, cleans up what they registered and ends too.
+    """
+    import signal
+    import threading
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if os.getppid() != parent:
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent,), name="aeroshell-parent-watch",
+                     daemon=True).start()
+
+
+def _watch_parent(parent: int) -> None:
+    import time
+
+    while os.getppid() == parent:
+        time.sleep(PARENT_WATCH_PERIOD)
+    os._exit(1)
+
+
+def _fork_exec_in_own_group(args: list, executable: bytes, keep_fds, env) -> int:
+    """``_posixsubprocess.fork_exec`` as loky's ``fork_exec`` and multiprocessing's
+    ``spawnv_passfds`` call it, with one change: the child starts in a process group of its
+    own (``setpgid(0, 0)`` between fork and exec; they pass -1, the parent's group).
+
+    A terminal's Ctrl-C goes to its foreground process group. A worker still importing numpy,
+    before :func:`_worker_start` (or Dask's worker) can ignore SIGINT, would otherwise die of
+    it with a ``KeyboardInterrupt`` traceback on the caller's terminal. In its own group the
+    worker never gets that Ctrl-C: the parent alone does, and stops its workers.
+    """
+    import _posixsubprocess
+    import subprocess
+
+    errpipe_read, errpipe_write = os.pipe()
+    try:
+        return _posixsubprocess.fork_exec(
+            args, [executable], True, tuple(sorted(map(int, keep_fds))), None, env,
+            -1, -1, -1, -1, -1, -1, errpipe_read, errpipe_write, False, False,
+            0,  # pgid_to_set: a process group of its own
+            None, None, None, -1, None, subprocess._USE_VFORK)
+    finally:
+        os.close(errpipe_read)
+        os.close(errpipe_write)
+
+
+def _loky_fork_exec(cmd, keep_fds, env=None):
+    """loky's ``fork_exec`` (joblib/externals/loky/backend/fork_exec.py), own group."""
+    cmd = [os.fsencode(arg) for arg in cmd]
+    env = [os.fsencode(f"{k}={v}") for k, v in {**os.environ, **(env or {})}.items()]
+    return _fork_exec_in_own_group(cmd, cmd[0], keep_fds, env)
+
+
+def _mp_spawnv_passfds(path, args, passfds):
+    """multiprocessing's ``util.spawnv_passfds`` (Dask's worker processes), own group."""
+    return _fork_exec_in_own_group(args, path, passfds, None)
+
+
+def own_group_spawns() -> None:
+    """Start loky's and multiprocessing's worker processes in process groups of their own
+    (:func:`_fork_exec_in_own_group`), for this process from now on.
+
+    Only where the replaced calls are known: CPython 3.11 to 3.13 on POSIX (3.14 changed
+    ``_posixsubprocess.fork_exec``). Elsewhere nothing changes, and a Ctrl-C during a worker's
+    start-up may print that worker's traceback.
+    """
+    if os.name != "posix" or not (3, 11) <= sys.version_info[:2] <= (3, 13):
+        return
+    import multiprocessing.util as mp_util
+
+    from joblib.externals.loky.backend import fork_exec as loky_fork_exec
+
+    if loky_fork_exec.fork_exec is not _loky_fork_exec:
+        loky_fork_exec.fork_exec = _loky_fork_exec
+    if mp_util.spawnv_passfds is not _mp_spawnv_passfds:
+        mp_util.spawnv_passfds = _mp_spawnv_passfds
+
+
+def shutdown(wait: bool = True) -> None:
+    """Stop the loky worker pool this process started, if any (imports nothing new).
+
+    Its workers are killed (between two ``map`` calls they are idle, so nothing is lost: a
+    graceful stop takes loky ~1 s, this ~0.1 s) and, with ``wait``, the pool's threads are
+    joined and its queues closed.
+    """
+    module = sys.modules.get("joblib.externals.loky.reusable_executor")
+    pool = getattr(module, "_executor", None)
+    if pool is not None and _POOL_OWNER.get("pid") == os.getpid():
+        pool.shutdown(wait=wait, kill_workers=True)
+        module._executor = None
+        _POOL_OWNER.clear()
+
+
+def remove_pool_folders() -> None:
+    """Remove the temporary folders joblib made for the pool's memory-mapped arguments
+    (``joblib_memmapping_folder_PID_...`` in ``/dev/shm`` or the temporary folder) now: after
+    a Ctrl-C killed the workers, before the process ends with ``os._exit`` (joblib would remove
+    them in its exit handler, which does not run then)."""
+    import shutil
+
+    module = sys.modules.get("joblib.externals.loky.reusable_executor")
+    pool = getattr(module, "_executor", None)
+    manager = getattr(pool, "_temp_folder_manager", None)
+    if manager is None or _POOL_OWNER.get("pid") != os.getpid():
+        return
+    for folder in list(getattr(manager, "_cached_temp_folders", {}).values()):
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+#: The process whose ``map`` started loky's pool (a forked child must not stop its parent's).
+_POOL_OWNER: dict[str, int] = {}
+
+
 class JoblibExecutor:
     """joblib (loky) local worker processes; results as they finish.
 
     The worker pool is loky's reusable executor, so successive ``map`` calls (a GA's
-    generations) reuse warm workers (their numba caches and imports).
+    generations) reuse warm workers (their numba caches and imports). Its workers start with
+    :func:`_worker_start` (Ctrl-C ignored, parent watched); the parent's pid is part of the
+    pool's arguments, so a pool inherited by another process (a fork) is never reused there.
     """
 
     name = "joblib"
@@ -98,12 +231,16 @@ class JoblibExecutor:
         self.batch_size = batch_size
 
     def map(self, fn: Callable, items: Iterable, catch: bool = False) -> Iterator[tuple[int, Any]]:
-        from joblib import Parallel, delayed
+        from joblib import Parallel, delayed, parallel_config
 
         items = list(items)
-        par = Parallel(n_jobs=self.workers, backend="loky", return_as="generator_unordered",
-                       batch_size=self.batch_size, inner_max_num_threads=1)
         parent = os.getpid()
+        own_group_spawns()
+        with parallel_config(backend="loky", inner_max_num_threads=1, initializer=_worker_start,
+                             initargs=(parent,)):
+            par = Parallel(n_jobs=self.workers, return_as="generator_unordered",
+                           batch_size=self.batch_size)
+        _POOL_OWNER["pid"] = parent
         tagged = par(delayed(_tag)(i, (fn, item, catch, parent)) for i, item in enumerate(items))
         yield from tagged
 

@@ -122,15 +122,41 @@ def run(args) -> int:
         return 0
     folder.parent.mkdir(parents=True, exist_ok=True)  # the store makes the folder itself
     opts = {"scheduler": scheduler} if kind == "dask" else {}
+    scratch = None
+    if kind == "dask" and scheduler is None:  # the local cluster's scratch: ours, removed
+        import tempfile
+
+        from aeroshell.commands import _interrupt
+
+        scratch = tempfile.mkdtemp(prefix="aeroshell-dask-")
+        _interrupt.remember([scratch])
+        opts["local_directory"] = scratch
+    from aeroshell.commands import _interrupt
+
     ex = executors.get(kind, workers, **opts)
+    ending = False
     try:
         if scheduler is not None:
             ex.connect()  # an unreachable scheduler is one line before any case or file
         summary = srun.run(s, folder, ex, retry_failed=args.retry_failed,
                            progress=not args.json and sys.stderr.isatty(),
                            restart=args.restart)
+    except KeyboardInterrupt:
+        # the console ends now (aeroshell.cli): its workers are killed first, and the cluster
+        # is not closed around them (a Dask worker that outlives its scheduler by a moment
+        # logs a lost heartbeat with a traceback)
+        ending = _interrupt.ends_process()
+        if ending:
+            _interrupt.kill_workers()
+        raise
     finally:
-        ex.close()
+        if not ending:
+            ex.close()
+        if scratch is not None:
+            import shutil
+
+            shutil.rmtree(scratch, ignore_errors=True)
+            _interrupt.forget([scratch])
     if args.json:
         _args.print_json(summary.as_dict())
     else:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import time
+
 import pytest
 from aeroshell.sizing import executors as ex
 
@@ -33,3 +36,47 @@ def test_registry():
         ex.get(workers=0)
     ex.register("mine", lambda workers=1, **kw: ex.SerialExecutor())
     assert isinstance(ex.get("mine"), ex.SerialExecutor)
+
+
+def _worker_state(_):
+    import signal
+    import threading
+
+    return (os.getpid(), os.getppid(), os.getpgid(0), signal.getsignal(signal.SIGINT),
+            any(t.name == "aeroshell-parent-watch" for t in threading.enumerate()))
+
+
+def _alive(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as fh:
+            return fh.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="Linux /proc")
+def test_joblib_workers_ignore_ctrl_c_watch_their_parent_and_end_with_the_pool():
+    """A terminal's Ctrl-C reaches its foreground process group: the workers are in groups of
+    their own and ignore SIGINT (the parent stops them); each watches its parent (a SIGKILL
+    of the parent takes them down); shutdown() ends them."""
+    import signal
+
+    states = ex.ordered(ex.get("joblib", 2), _worker_state, range(8))
+    workers = {s[0] for s in states}
+    assert os.getpid() not in workers
+    for _pid, ppid, pgid, handler, watched in states:
+        assert ppid == os.getpid() and watched
+        assert handler == signal.SIG_IGN
+        assert pgid != os.getpgid(0)
+    reused = {s[0] for s in ex.ordered(ex.get("joblib", 2), _worker_state, range(8))}
+    assert reused & workers  # the next map (a GA's next generation) reuses the warm workers
+    workers |= reused
+    ex.shutdown()
+    deadline = time.monotonic() + 10
+    while any(_alive(pid) for pid in workers) and time.monotonic() < deadline:
+        time.sleep(0.01)  # killed; the kernel may take a moment to end a large process
+    assert not any(_alive(pid) for pid in workers)
+    ex.shutdown()  # no pool: nothing to do
+    again = {s[0] for s in ex.ordered(ex.get("joblib", 2), _worker_state, range(4))}
+    assert not again & workers  # a fresh pool after a shutdown
+    ex.shutdown()
