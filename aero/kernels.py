@@ -2,8 +2,9 @@
 
 Imported as ``aeroshell.aero.kernels`` (one import root). numba's on-disk cache keys a
 kernel by its source file's time stamp and records the module's name: a cache written when
-this module was the top-level ``aero.kernels`` is refused because this file changed with the
-rename (a file left untouched would have reloaded the old entries under the old name).
+this module sat in a bare top-level ``aero`` package is refused because this file changed
+with the rename (a file left untouched would have reloaded the old entries under the old
+name).
 
 Notation (all arrays C-contiguous float64 unless said otherwise)
 

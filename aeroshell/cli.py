@@ -2,8 +2,8 @@
 
 Each sub-command lives in its own module under :mod:`aeroshell.commands` and exposes
 ``add_parser(subparsers)`` and ``run(args) -> int``. Errors from bad input are
-``ValueError`` (or :class:`aeroshell._parser.UsageError`); they are printed as one line and the process
-exits with status 2, without a traceback and without writing a partial file.
+``ValueError`` (or :class:`aeroshell._parser.UsageError`); they are printed as one line and
+the process exits with status 2, without a traceback and without writing a partial file.
 
 Start-up rule: **command modules import only the standard library at module top** (and
 ``aeroshell.commands._args`` / ``_defaults``, which do too); ``add_parser`` uses only the
@@ -116,8 +116,8 @@ def _finish(rc: int) -> None:
     still installed: a Ctrl-C during this teardown is an interrupt like any other (exit 130,
     one line), never a ``KeyboardInterrupt`` traceback from an exit handler.
 
-    The worker pool is stopped first (:func:`sizing.executors.shutdown`: its idle workers are
-    killed and its threads joined, ~0.1 s), then the interpreter's exit handlers run here (a
+    The worker pool is stopped first (:func:`aeroshell.sizing.executors.shutdown`: its idle workers
+    are killed and its threads joined, ~0.1 s), then the interpreter's exit handlers run here (a
     Ctrl-C inside one is quiet, :func:`aeroshell.commands._interrupt._quiet_unraisable`, and
     seen afterwards), then the process ends without the interpreter's own slow teardown; every
     output was committed before the command returned.
@@ -126,7 +126,7 @@ def _finish(rc: int) -> None:
 
     from aeroshell.commands import _interrupt
 
-    executors = sys.modules.get("sizing.executors")
+    executors = sys.modules.get("aeroshell.sizing.executors")
     if executors is not None:
         executors.shutdown()
     atexit._run_exitfuncs()

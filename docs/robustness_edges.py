@@ -380,13 +380,12 @@ def _busy(x: int) -> float:
 
 def bench(n: int = 4000, reps: int = 5) -> str:
     """Per-task cost of the pool: ``n`` small tasks (~0.1 ms each) through joblib's plain loky
-    backend and through :class:`sizing.executors.JoblibExecutor` (its initialiser: SIGINT
-    ignored, parent watch; workers in their own process group), best and median of ``reps``
+    backend and through :class:`aeroshell.sizing.executors.JoblibExecutor` (its initialiser:
+    SIGINT ignored, parent watch; workers in their own process group), best and median of ``reps``
     warm runs each, both pools twice in turn (the machine's load drifts), in this process."""
     sys.path.insert(0, str(ROOT))
+    from aeroshell.sizing import executors as ex
     from joblib import Parallel, delayed
-
-    from sizing import executors as ex
 
     def plain(items):
         par = Parallel(n_jobs=2, backend="loky", return_as="generator_unordered")
@@ -398,7 +397,7 @@ def bench(n: int = 4000, reps: int = 5) -> str:
     rows = []
     items = list(range(n))
     for name, run in (("joblib, plain loky backend", plain),
-                      ("sizing.executors.JoblibExecutor", ours)) * 2:  # twice, in turn
+                      ("aeroshell.sizing.executors.JoblibExecutor", ours)) * 2:  # twice, in turn
         run(items[:100])  # start and warm the pool
         times = []
         for _ in range(reps):

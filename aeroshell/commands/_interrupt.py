@@ -21,7 +21,8 @@ Ctrl-C, :func:`kill_workers` kills every process this one started (and theirs) e
 resource trackers, which end by themselves once no process holds their pipe (after cleaning
 up the semaphores and folders they were told about). :func:`quiet_trackers` keeps them from
 printing their "leaked semaphore" warnings after ``aeroshell: interrupted``. The workers
-themselves ignore Ctrl-C and watch their parent (:func:`sizing.executors._worker_start`).
+themselves ignore Ctrl-C and watch their parent
+(:func:`aeroshell.sizing.executors._worker_start`).
 """
 
 from __future__ import annotations
@@ -257,7 +258,7 @@ def kill_workers() -> int:
         with contextlib.suppress(OSError):
             os.kill(pid, signal.SIGKILL)
             killed += 1
-    executors = sys.modules.get("sizing.executors")
+    executors = sys.modules.get("aeroshell.sizing.executors")
     if executors is not None:  # joblib's folders for the pool, removed by no exit handler now
         with contextlib.suppress(Exception):
             executors.remove_pool_folders()
