@@ -12,6 +12,9 @@ fatal).
   pool) and ends itself within :data:`PARENT_WATCH_PERIOD` of its parent's death (a SIGKILL
   of the parent leaves no worker computing cases nobody will store); :func:`shutdown` stops
   the pool (``aeroshell``'s console calls it before it exits).
+- :class:`FuturesExecutor`: any :class:`concurrent.futures.Executor` the caller owns
+  (``ProcessPoolExecutor``, loky's reusable executor, ``distributed.Client.get_executor()``);
+  :func:`get` and :func:`adapt` take one wherever a name is taken.
 - Dask: the studies layer registers a ``dask.distributed`` executor under the name ``"dask"``
   with :func:`register` (a factory ``(workers, **options) -> executor`` with the same
   ``map``); nothing here imports dask or starts a cluster.
@@ -252,6 +255,67 @@ def _tag(i: int, payload) -> tuple[int, Any]:
     return i, _single_threaded(payload)
 
 
+class FuturesExecutor:
+    """Any :class:`concurrent.futures.Executor` behind the same ``map``: a
+    ``ProcessPoolExecutor``, loky's ``get_reusable_executor()``, Dask's
+    ``distributed.Client.get_executor()``, a ``ThreadPoolExecutor``. Items are submitted at
+    once and yielded as they finish; in a worker process numba is held to one thread (the
+    workers are the parallelism). The executor is the caller's: :meth:`close` leaves it
+    running, the caller shuts it down.
+
+    ``workers`` is the executor's ``_max_workers`` where it has one (the process and thread
+    pools, loky), else the Dask client's thread count, else 1; pass it to say otherwise.
+    """
+
+    name = "futures"
+
+    def __init__(self, executor, workers: int | None = None) -> None:
+        self.executor = executor
+        self.workers = validate.integer("workers", workers, 1, 1024) if workers is not None \
+            else _workers_of(executor)
+
+    def map(self, fn: Callable, items: Iterable, catch: bool = False) -> Iterator[tuple[int, Any]]:
+        from concurrent.futures import as_completed
+
+        parent = os.getpid()
+        futures = {self.executor.submit(_single_threaded, (fn, item, catch, parent)): i
+                   for i, item in enumerate(items)}
+        try:
+            for f in as_completed(futures):
+                yield futures[f], f.result()
+        finally:  # a caller that stops early (or a Ctrl-C) cancels what has not started
+            for f in futures:
+                f.cancel()
+
+    def close(self) -> None:
+        pass
+
+
+def _workers_of(executor) -> int:
+    n = getattr(executor, "_max_workers", None)
+    if n is None and hasattr(executor, "_client"):  # distributed's ClientExecutor
+        try:
+            n = sum(executor._client.nthreads().values())
+        except Exception:  # noqa: BLE001 - a client that cannot answer: one at a time
+            n = None
+    return max(1, int(n)) if n else 1
+
+
+def adapt(executor, workers: int | None = None):
+    """The project's executor for ``executor``: one of ours (it has ``map(fn, items, catch)``
+    and ``workers``) as it is, a :class:`concurrent.futures.Executor` wrapped in a
+    :class:`FuturesExecutor`."""
+    from concurrent.futures import Executor
+
+    if isinstance(executor, Executor):
+        return FuturesExecutor(executor, workers)
+    if callable(getattr(executor, "map", None)) and hasattr(executor, "workers"):
+        return executor
+    raise ValueError(f"executor must be a name ({', '.join(names())}), a "
+                     f"concurrent.futures.Executor or an aeroshell executor, got "
+                     f"{type(executor).__name__}")
+
+
 #: Executor factories by name: ``(workers, **options) -> executor``.
 _REGISTRY: dict[str, Callable[..., Any]] = {
     "serial": lambda workers=1, **kw: SerialExecutor(),
@@ -271,9 +335,13 @@ def names() -> list[str]:
     return sorted(_REGISTRY)
 
 
-def get(kind: str | None = None, workers: int = 1, **options):
-    """An executor: ``kind`` None means serial for one worker and joblib for more."""
+def get(kind=None, workers: int = 1, **options):
+    """An executor: ``kind`` a registered name (``serial``, ``joblib``, ``dask``: shortcuts),
+    None (serial for one worker, joblib for more), or any :class:`concurrent.futures.Executor`
+    (:func:`adapt`; ``workers`` > 1 then overrides its own count)."""
     n = validate.integer("workers", workers, 1, 1024)
+    if kind is not None and not isinstance(kind, str):
+        return adapt(kind, n if n > 1 else None)
     if kind is None:
         kind = "serial" if n == 1 else "joblib"
     validate.choice("executor", kind, names())

@@ -58,7 +58,8 @@ class GAOptions:
     workers
         Worker processes (1: serial in this process).
     executor
-        Executor kind (None: serial for one worker, joblib for more; or a registered name).
+        Executor kind (None: serial for one worker, joblib for more; or a registered name),
+        or any :class:`concurrent.futures.Executor` (the caller's: not shut down here).
     progress
         Show a tqdm bar over generations.
     initial
@@ -70,7 +71,7 @@ class GAOptions:
     generations: int = 30
     seed: int = 1
     workers: int = 1
-    executor: str | None = None
+    executor: object = None
     progress: bool = True
     initial: tuple = ()
 

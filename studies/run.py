@@ -75,9 +75,12 @@ def run(study: Study, folder, executor=None, retry_failed: bool = False,
     folder
         Its folder; ``folder/results.sqlite`` is the store (resumed when present).
     executor
-        A :mod:`aeroshell.sizing.executors` executor (``map(fn, items, catch) -> (index, result)``
-        as they finish; ``aeroshell.sizing.executors.get("joblib", 2)``, or ``"dask"`` once
-        :mod:`aeroshell.studies.executors` is imported); default serial. Not closed here.
+        A :mod:`aeroshell.sizing.executors` executor (``map(fn, items, catch) -> (index,
+        result)`` as they finish: ``aeroshell.sizing.executors.get("joblib", 2)``, or
+        ``"dask"`` once :mod:`aeroshell.studies.executors` is imported), or any
+        :class:`concurrent.futures.Executor` (a ``ProcessPoolExecutor``, loky's reusable
+        executor, ``distributed.Client.get_executor()``:
+        :func:`aeroshell.sizing.executors.adapt`); default serial. Not closed here.
     retry_failed
         Re-run the cases recorded as failed.
     progress
@@ -105,7 +108,7 @@ def run(study: Study, folder, executor=None, retry_failed: bool = False,
             raise ValueError(f"study {study.name!r} has no case {unknown[0]!r}")
         cases = [c for c in cases if c.case_id in only]
     evaluators.resolve(study.evaluate)  # an unknown evaluator fails before any file
-    executor = sx.SerialExecutor() if executor is None else executor
+    executor = sx.SerialExecutor() if executor is None else sx.adapt(executor)
     with Store(folder, study.as_dict(), restart=restart) as store:
         store.check_cases(cases)
         keep = store.recorded("ok") if retry_failed else store.recorded()

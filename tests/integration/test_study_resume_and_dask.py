@@ -130,6 +130,31 @@ def test_dask_local_cluster_and_joblib_match_serial(tmp_path, evaluator_module):
         assert abs(r["mean"] - int(cid.split("=")[1])) < 0.15
 
 
+def test_a_study_runs_on_the_ecosystems_executors(tmp_path, evaluator_module):
+    """A ProcessPoolExecutor, loky's reusable executor and a Dask client's executor
+    (``distributed.Client.get_executor()``) run a study like the named executors do."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from distributed import Client, LocalCluster
+    from joblib.externals.loky import get_reusable_executor
+
+    s = st.load(str(_study_file(tmp_path, 4, 0.0)))
+    want = _results_by_executor(s, tmp_path, ("serial",), 4)["serial"]
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        pools = {"process-pool": ProcessPoolExecutor(
+                     2, mp_context=multiprocessing.get_context("spawn")),
+                 "loky": get_reusable_executor(max_workers=2),
+                 "dask-client": client.get_executor()}
+        for name, pool in pools.items():
+            summary = srun.run(s, tmp_path / name, pool, progress=False)
+            assert (summary.computed, summary.failed) == (4, 0), name
+            with Store(tmp_path / name, s.as_dict()) as store:
+                assert {r["case_id"]: r["result"] for r in store.rows()} == want, name
+        pools["process-pool"].shutdown()
+
+
 def test_dask_workers_run_numba_single_threaded():
     """The LocalCluster's workers get NUMBA_NUM_THREADS = 1 (Dask does not set it itself)."""
     with dask_executor.DaskExecutor(workers=1) as ex:

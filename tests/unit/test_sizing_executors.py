@@ -80,3 +80,55 @@ def test_joblib_workers_ignore_ctrl_c_watch_their_parent_and_end_with_the_pool()
     again = {s[0] for s in ex.ordered(ex.get("joblib", 2), _worker_state, range(4))}
     assert not again & workers  # a fresh pool after a shutdown
     ex.shutdown()
+
+
+def test_any_concurrent_futures_executor_is_taken():
+    """A ProcessPoolExecutor and a ThreadPoolExecutor serve wherever an executor is taken:
+    the same results in item order, failures recorded, the pool's own worker count, and the
+    pool left running for its owner."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+    items = list(range(8))
+    want = ex.ordered(ex.get("serial"), square, items, catch=True)
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
+        e = ex.get(pool)
+        assert isinstance(e, ex.FuturesExecutor) and e.workers == 2
+        assert ex.ordered(e, square, items, catch=True) == want
+        e.close()
+        assert pool.submit(square, 4).result() == 16  # still the caller's, still running
+    with ThreadPoolExecutor(3) as pool:
+        assert ex.get(pool, workers=5).workers == 5
+        assert ex.ordered(ex.adapt(pool), square, items, catch=True) == want
+        with pytest.raises(RuntimeError, match="three"):
+            ex.ordered(ex.adapt(pool), square, items)
+    assert ex.adapt(ex.SerialExecutor()).name == "serial"
+    with pytest.raises(ValueError, match="concurrent.futures.Executor"):
+        ex.adapt(object())
+
+
+def test_the_ga_through_a_process_pool_gives_the_serial_optimum():
+    import functools
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from aeroshell.sizing import optimise as op
+
+    def run(executor=None, workers=1):
+        return op.optimise(functools.partial(_disc, radius=1.0), [-2, -2], [2, 2], ["a", "b"],
+                           op.GAOptions(population=12, generations=6, seed=5, progress=False,
+                                        executor=executor, workers=workers))
+
+    serial = run()
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
+        pooled = run(pool)
+    assert pooled.x == serial.x and pooled.objective == serial.objective
+    assert pooled.n_evaluations == serial.n_evaluations
+
+
+def _disc(x, radius=1.0):
+    from aeroshell.sizing import optimise as op
+    from aeroshell.sizing.constraints import Constraint
+
+    r2 = float(x[0] ** 2 + x[1] ** 2)
+    return op.Evaluation(float(x[0] + x[1]), (Constraint("disc", r2, radius**2),))
