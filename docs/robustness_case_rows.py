@@ -126,9 +126,14 @@ def main() -> None:
     # 18: the entry altitude
     row("18 results", "`entry.altitude = 1e300`",
         mutate(r"^altitude = 125.0e3", "altitude = 1e300"), fly)
-    # 3: a design that lands no payload is not feasible (a 100 % dry margin, in its range)
-    row("3 payload", "`[sizing] dry_margin = 1.0`, `A size c.toml --generations 2 "
-        "--population 6`", mutate(r"^crew = false", "crew = false\ndry_margin = 1.0"),
+    # 3: a design that lands no payload is not feasible (a 100 % dry margin, in its range, on
+    # MSL's eight engines sized at T/W 3: the review's case)
+    three = re.sub(r"^crew = false", "crew = false\ndry_margin = 1.0",
+                   mutate(r"^n_engines = 1 ", "n_engines = 8 "), count=1, flags=re.M)
+    three = re.sub(r'^engine_sizing = "flown"', 'engine_sizing = "tw_limit"', three, count=1,
+                   flags=re.M)
+    row("3 payload", "`dry_margin = 1.0`, `n_engines = 8`, `engine_sizing = \"tw_limit\"`, "
+        "`A size c.toml --generations 2 --population 6`", three,
         f"{a} size c.toml --generations 2 --population 6", first_stdout=True)
     print("| row | what (A = aeroshell; the msl case with one line changed) | exit | prints |")
     print("|---|---|---|---|")

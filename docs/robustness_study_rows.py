@@ -48,7 +48,9 @@ def sh(cmd: str, cwd: Path) -> tuple[int, str]:
         return -9, "(ran for 300 s: NOT refused)"
     p = subprocess.CompletedProcess(cmd, proc.returncode, out, err)
     lines = [x for x in p.stderr.strip().splitlines() if x.startswith("aeroshell:")]
-    lines = lines or p.stdout.strip().splitlines() or [""]
+    out = p.stdout.strip().splitlines()
+    # a study's own summary line ("study NAME: N cases ..."), not its headline lines after it
+    lines = lines or [x for x in out if x.startswith("study ")][:1] or out or [""]
     tb = " (TRACEBACK)" if "Traceback" in p.stderr else ""
     return p.returncode, lines[-1].strip() + tb
 
