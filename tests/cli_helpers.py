@@ -22,3 +22,13 @@ def one_line_error(rc, err, *words):
     for w in words:
         assert w in lines[0], (w, lines[0])
     return lines[0]
+
+
+def packaging_study(name: str, scales=(1.0, 0.8), max_edge: float = 1.5) -> str:
+    """A small ``packaging`` study file (the 10 x 30 m ellipsled at 20 t, Newtonian, scaled
+    photographically by ``scales``): seconds to run, for the command-line tests."""
+    return (f'name = "{name}"\nevaluate = "packaging"\nseed = 3\n[fixed]\n'
+            'model = "newtonian"\nentry_mass_t = 20\n[fixed.vehicle]\nlabel = "ellipsled"\n'
+            'type = "Ellipsled"\nlength = 30.0\nwidth = 10.0\nnose_fineness = 1.2844\n'
+            f'alpha_trim_deg = 35.0\nmax_edge = {max_edge!r}\n[factors]\n'
+            f'scale = {list(scales)!r}\n')

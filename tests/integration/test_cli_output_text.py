@@ -10,26 +10,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+from cli_helpers import packaging_study
+
 ROOT = Path(__file__).resolve().parents[2]
 NEG_ZERO = re.compile(r"(?<![\w.])-0(\.0*)?(?![\w.])")
-STUDY = """
-name = "text-check"
-evaluate = "packaging"
-seed = 3
-[fixed]
-model = "newtonian"
-entry_mass_t = 20
-[fixed.vehicle]
-label = "ellipsled"
-type = "Ellipsled"
-length = 30.0
-width = 10.0
-nose_fineness = 1.2844
-alpha_trim_deg = 35.0
-max_edge = 1.5
-[factors]
-scale = [1.0, 0.8]
-"""
+STUDY = packaging_study("text-check", (1.0, 0.8), max_edge=1.5)
 
 
 def _cli(*argv, cwd):

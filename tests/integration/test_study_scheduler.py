@@ -20,25 +20,9 @@ import pytest
 from aeroshell.studies import run as srun
 from aeroshell.studies import study as st
 from aeroshell.studies.store import Store
+from cli_helpers import packaging_study
 
-STUDY = """
-name = "scheduler-check"
-evaluate = "packaging"
-seed = 3
-[fixed]
-model = "newtonian"
-entry_mass_t = 20
-[fixed.vehicle]
-label = "ellipsled"
-type = "Ellipsled"
-length = 30.0
-width = 10.0
-nose_fineness = 1.2844
-alpha_trim_deg = 35.0
-max_edge = 1.0
-[factors]
-scale = [1.0, 0.8, 0.6]
-"""
+STUDY = packaging_study("scheduler-check", (1.0, 0.8, 0.6), max_edge=1.0)
 
 
 def _dask_cli() -> list[str]:
