@@ -12,9 +12,9 @@ Trim angle for a CG
     picks the statically stable trim nearest to zero angle of attack.
 
 CG trim line for a trim angle
-    :func:`trim_line` (:mod:`aeroshell.aero.trim_line`, re-exported here) gives the CGs that trim at
-    one angle of attack; the coefficients both work from are
-    :mod:`aeroshell.aero.trim_coefficients`.
+    :func:`trim_line` gives the CGs that trim at one angle of attack (its code and the
+    coefficients both work from live in the private ``_trim_line`` and
+    ``_trim_coefficients``: this module is their one public path).
 """
 
 from __future__ import annotations
@@ -24,18 +24,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from aeroshell.aero import panel
-from aeroshell.aero.panel import Reference
 
-# aeroshell.aero.trim_coefficients and aeroshell.aero.trim_line: re-exported, importable from here
-# as before.
-from aeroshell.aero.trim_coefficients import (
+# From the private modules: this module is their public path.
+from aeroshell.aero._trim_coefficients import (
     STEP,
     _aero_kw,
     _check_table_alpha,
     _table_curve,
     moments_about,
 )
-from aeroshell.aero.trim_line import TrimLine, _inside_intervals, trim_line  # noqa: F401 - tests check it
+from aeroshell.aero._trim_line import TrimLine, _inside_intervals, trim_line  # noqa: F401 - tests check it
+from aeroshell.aero.panel import Reference
 from aeroshell.checks import validate
 
 __all__ = [

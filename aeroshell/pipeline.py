@@ -107,7 +107,7 @@ def databases(meshes: dict, out: Path, alpha_deg=DEMO_ALPHA_DEG, mach=DEMO_MACH)
 
 def trim_lines(meshes: dict, alphas_deg: dict, out: Path) -> dict:
     """CG trim lines at each vehicle's trim angle: PNG (like the paper's Fig. 2) and CSV."""
-    from aeroshell.aero.trim_line import trim_line
+    from aeroshell.aero.trim import trim_line
     from aeroshell.aero.trim_plot import plot_trim_line
     from aeroshell.geometry.files import atomic_path
 

@@ -317,7 +317,7 @@ c1 = time.process_time()
 me = 0.2 * (18880.0 / {target_faces}) ** 0.5
 m = shapes.pathfinder_like(10.0).build(max_edge=me)
 t2 = time.perf_counter()
-s = gmesh.summary(m)
+s = properties.summary(m)
 t3 = time.perf_counter()
 occlusion._prepared(m); occlusion.occluded_faces(m, (1.0, 0.0, 0.0))
 t4 = time.perf_counter()

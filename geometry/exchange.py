@@ -23,7 +23,7 @@ __all__ = ["EXPORT_FORMATS", "IMPORT_SIZE_RANGE", "REFERENCE_TAG", "export", "lo
 EXPORT_FORMATS = {".stl": "stl", ".obj": "obj", ".glb": "glb", ".ply": "ply"}
 
 #: Physical range of an imported body's largest extent, m (as
-#: aeroshell.geometry.shape_base.SIZE_RANGE).
+#: aeroshell.geometry._shape_base.SIZE_RANGE).
 IMPORT_SIZE_RANGE = (1e-3, 1e4)
 #: Key of the reference values written into STL headers and PLY comments by :func:`export`.
 REFERENCE_TAG = "aeroshell-reference"

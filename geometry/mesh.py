@@ -26,58 +26,14 @@ from collections.abc import Sequence
 import numpy as np
 from aeroshell.checks import validate
 from aeroshell.geometry._lazy import trimesh
-
-# aeroshell.geometry.exchange and aeroshell.geometry.properties: re-exported, importable from here
-# as before.
-from aeroshell.geometry.exchange import (
-    EXPORT_FORMATS,
-    IMPORT_SIZE_RANGE,
-    REFERENCE_TAG,
-    export,
-    load,
-)
 from aeroshell.geometry.profiles import Segment
-from aeroshell.geometry.properties import (  # noqa: F401 - the private helpers tests check directly
-    _convex_closed,
-    _silhouette_area,
-    _union_area,
+from aeroshell.geometry.properties import (
     _volume_and_centroid,
     check,
     default_reference,
-    edge_twins,
-    face_regions,
-    is_convex,
-    problems,
-    projected_area,
-    region_areas,
-    signed_volume,
-    summary,
-    volume_and_centroid,
 )
 
-__all__ = [
-    "EXPORT_FORMATS",
-    "IMPORT_SIZE_RANGE",
-    "REFERENCE_TAG",
-    "STRICT",
-    "check",
-    "default_reference",
-    "edge_twins",
-    "export",
-    "face_regions",
-    "from_profile",
-    "is_convex",
-    "load",
-    "problems",
-    "projected_area",
-    "region_areas",
-    "revolve",
-    "scaled",
-    "sections_for",
-    "signed_volume",
-    "summary",
-    "volume_and_centroid",
-]
+__all__ = ["STRICT", "from_profile", "revolve", "scaled", "sections_for"]
 
 #: Set True (tests do) to run the expensive checks on every mesh built.
 STRICT = os.environ.get("AEROSHELL_STRICT", "") not in ("", "0")

@@ -5,13 +5,12 @@ Every shape has ``reference_area`` (m²), ``reference_length`` (m), ``build(max_
 returning a tagged watertight ``trimesh.Trimesh`` in the body frame, ``scaled(factor)``
 (photographic scaling) and ``analytic()`` (closed-form areas and volume where they exist).
 
-The shapes live in one module each: :mod:`aeroshell.geometry.sphere_cone` (:class:`SphereCone`,
-:func:`pathfinder_like`), :mod:`aeroshell.geometry.ellipsled` (:class:`Ellipsled`),
-:mod:`aeroshell.geometry.iad` (:class:`TensionCone`, :class:`IADVehicle`), on what they share in
-:mod:`aeroshell.geometry.shape_base` (size ranges, edge length). This module holds what works on any
-of them: the registry by name (:data:`SHAPES`, :data:`SPEC_TYPES`, :func:`from_spec`), :func:`build`
-at a target face count and :func:`estimate_faces`; it re-exports the shapes, so
-``aeroshell.geometry.shapes.X`` keeps working.
+The shapes live in private modules, one each (``_sphere_cone``: :class:`SphereCone`,
+:func:`pathfinder_like`; ``_ellipsled``: :class:`Ellipsled`; ``_iad``: :class:`TensionCone`,
+:class:`IADVehicle`; what they share in ``_shape_base``: size ranges, edge length); this module
+is their one public import path, and holds what works on any of them: the registry by name
+(:data:`SHAPES`, :data:`SPEC_TYPES`, :func:`from_spec`), :func:`build` at a target face count
+and :func:`estimate_faces`.
 """
 
 from __future__ import annotations
@@ -21,12 +20,10 @@ import math
 import numpy as np
 from aeroshell.checks import validate
 from aeroshell.geometry import profiles
-from aeroshell.geometry._lazy import trimesh
 
-# The shapes and their constants (ellipsled, iad, shape_base, sphere_cone): re-exported,
-# importable from here as before.
-from aeroshell.geometry.ellipsled import Ellipsled
-from aeroshell.geometry.iad import (
+# The shapes and their constants, from their private modules: this is their public path.
+from aeroshell.geometry._ellipsled import Ellipsled
+from aeroshell.geometry._iad import (
     IAD_ATTACH_ANGLE_DEG,
     IAD_RIM_ANGLE_DEG,
     IAD_SHELL_THICKNESS,
@@ -34,10 +31,9 @@ from aeroshell.geometry.iad import (
     IADVehicle,
     TensionCone,
 )
-from aeroshell.geometry.mesh import sections_for
-from aeroshell.geometry.profiles import Segment
-from aeroshell.geometry.shape_base import MIN_RELATIVE_LENGTH, SIZE_RANGE, _edge
-from aeroshell.geometry.sphere_cone import (
+from aeroshell.geometry._lazy import trimesh
+from aeroshell.geometry._shape_base import MIN_RELATIVE_LENGTH, SIZE_RANGE, _edge
+from aeroshell.geometry._sphere_cone import (
     PATHFINDER_BACKSHELL_HALF_ANGLE_DEG,
     PATHFINDER_BACKSHELL_TOP_RATIO,
     PATHFINDER_RN_OVER_D,
@@ -45,6 +41,8 @@ from aeroshell.geometry.sphere_cone import (
     SphereCone,
     pathfinder_like,
 )
+from aeroshell.geometry.mesh import sections_for
+from aeroshell.geometry.profiles import Segment
 
 __all__ = [
     "IAD_ATTACH_ANGLE_DEG",

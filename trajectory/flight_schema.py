@@ -20,7 +20,7 @@ from pathlib import Path
 
 from aeroshell.checks.schema import Setting, Table, check_tree
 
-#: The geometry's own size range (aeroshell.geometry.shape_base.SIZE_RANGE, 1 mm to 10 km).
+#: The geometry's own size range (aeroshell.geometry.shapes.SIZE_RANGE, 1 mm to 10 km).
 LENGTH = Setting("number", 1e-3, 1e4, unit="m")
 #: A half angle or attach angle of a cone, strictly between 0 and 90 deg
 #: (aeroshell.geometry.shapes).

@@ -310,18 +310,18 @@ def _check_mach(mach: float) -> float:
 
 def trim_line(view: VehicleView, *, gas=None, n_points: int = 101) -> TrimLine:
     """The CG trim line of ``view`` at its angle of attack, from
-    :func:`aeroshell.aero.trim_line.trim_line`.
+    :func:`aeroshell.aero.trim.trim_line`.
 
     The line is the line of action of the resultant (every CG on it gives Cm = 0), clipped
     to the inside of the vehicle, with Cm_alpha (1/rad) at each point.
     """
-    from aeroshell.aero import trim_line as aero_trim_line
+    from aeroshell.aero import trim
 
     kw = {"model": view.model}
     if gas is not None:
         kw["gas"] = gas
-    res = aero_trim_line.trim_line(view.mesh, math.radians(view.alpha_deg),
-                                   math.radians(view.beta_deg), view.mach, n=n_points, **kw)
+    res = trim.trim_line(view.mesh, math.radians(view.alpha_deg), math.radians(view.beta_deg),
+                         view.mach, n=n_points, **kw)
     return from_trim(res)
 
 

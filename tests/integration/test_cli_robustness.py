@@ -170,9 +170,9 @@ def test_hostile_mesh_files_are_one_line_naming_the_file(tmp_path, capsys, name,
 
 
 def test_a_mesh_far_outside_the_physical_sizes_is_refused(tmp_path, capsys, stl):
-    from aeroshell.geometry import mesh as gmesh
+    from aeroshell.geometry import exchange
 
-    m = gmesh.load(stl)
+    m = exchange.load(stl)
     m.apply_scale(1e20)
     huge = tmp_path / "huge.stl"
     m.export(huge)

@@ -5,8 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from aeroshell.geometry import mesh as gmesh
-from aeroshell.geometry import shapes
+from aeroshell.geometry import properties, shapes
 
 
 def test_default_is_the_papers_10_by_30_m_vehicle():
@@ -27,7 +26,7 @@ def test_area_and_volume_beside_paper():
     assert an["lateral_area"] == pytest.approx(942.5, abs=0.05)
     assert 20000.0 / an["volume"] == pytest.approx(9.0, abs=0.05)
     m = e.build(max_edge=0.25)
-    a = gmesh.region_areas(m)
+    a = properties.region_areas(m)
     assert a["nose"] + a["body"] == pytest.approx(942.5, rel=2e-3)
     assert a["base"] == pytest.approx(math.pi * 25.0, rel=2e-3)
     assert m.volume == pytest.approx(an["volume"], rel=2e-3)
@@ -38,7 +37,7 @@ def test_nose_area_closed_form_for_oblate_sphere_and_prolate_noses(fineness):
     e = shapes.Ellipsled(nose_fineness=fineness)
     an = e.analytic()
     m = e.build(max_edge=0.2)
-    a = gmesh.region_areas(m)
+    a = properties.region_areas(m)
     assert a["nose"] == pytest.approx(an["areas"]["nose"], rel=3e-3)
     assert m.volume == pytest.approx(an["volume"], rel=3e-3)
 

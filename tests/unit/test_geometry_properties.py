@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from aeroshell.geometry import mesh as gmesh
-from aeroshell.geometry import shapes
+from aeroshell.geometry import properties, shapes
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -63,7 +63,7 @@ def test_sphere_cones_are_closed_bodies(d, theta, rn_frac, rs_frac):
     assert m.is_watertight and m.is_winding_consistent
     assert m.volume > 0
     assert outward(m)
-    assert sum(gmesh.region_areas(m).values()) == pytest.approx(m.area, rel=1e-12)
+    assert sum(properties.region_areas(m).values()) == pytest.approx(m.area, rel=1e-12)
     assert body.analytic()["total_area"] == pytest.approx(m.area, rel=0.01)
     bigger = body.scaled(1.1).build(max_edge=d / 30)
     assert bigger.area > m.area
@@ -97,7 +97,7 @@ def test_iad_vehicles_are_closed_bodies(d_iad, attach, rim_extra, sled):
                           rim_angle_deg=rim)
     m = v.build(max_edge=d_iad / 25)
     assert m.is_watertight and m.is_winding_consistent and m.volume > 0
-    assert gmesh.projected_area(m) == pytest.approx(v.reference_area, rel=0.01)
+    assert properties.projected_area(m) == pytest.approx(v.reference_area, rel=0.01)
 
 
 def test_resolution_knob_target_faces():

@@ -6,12 +6,11 @@ import math
 
 import numpy as np
 import pytest
-from aeroshell.geometry import mesh as gmesh
-from aeroshell.geometry import shapes
+from aeroshell.geometry import properties, shapes
 
 
 def forebody_area(m) -> float:
-    a = gmesh.region_areas(m)
+    a = properties.region_areas(m)
     return a["nose"] + a["forebody"] + a.get("shoulder", 0.0)
 
 
@@ -39,7 +38,7 @@ def test_forebody_area_converges_at_second_order():
 def test_region_areas_match_closed_form(shoulder):
     body = shapes.pathfinder_like(10.0, shoulder=shoulder)
     exact = body.analytic()["areas"]
-    meshed = gmesh.region_areas(body.build(max_edge=0.05))
+    meshed = properties.region_areas(body.build(max_edge=0.05))
     for region, value in exact.items():
         if value == 0.0:
             assert region not in meshed
@@ -53,7 +52,7 @@ def test_backshell_area_and_volume_beside_paper():
     body = shapes.pathfinder_like(10.0)
     assert body.analytic()["backshell_area"] == pytest.approx(105.8, rel=1e-3)
     m = body.build(max_edge=0.05)
-    a = gmesh.region_areas(m)
+    a = properties.region_areas(m)
     assert a["backshell"] + a["backshell_cap"] == pytest.approx(105.8, rel=2e-3)
     # Volume by the divergence theorem vs. closed form of the solid of revolution.
     st = body.stations()
@@ -90,14 +89,14 @@ def test_reference_values_are_base_area_and_diameter():
     m = body.build()
     assert m.metadata["reference"]["area"] == pytest.approx(math.pi * 4.5**2 / 4)
     assert m.metadata["reference"]["length"] == pytest.approx(4.5)
-    assert gmesh.projected_area(m) == pytest.approx(math.pi * 4.5**2 / 4, rel=2e-3)
+    assert properties.projected_area(m) == pytest.approx(math.pi * 4.5**2 / 4, rel=2e-3)
 
 
 def test_every_face_is_tagged_and_regions_sum_to_total():
     m = shapes.pathfinder_like(10.0, shoulder=True).build()
-    regions = gmesh.face_regions(m)
+    regions = properties.face_regions(m)
     assert set(regions) == {"nose", "forebody", "shoulder", "backshell", "backshell_cap"}
-    assert sum(gmesh.region_areas(m).values()) == pytest.approx(m.area, rel=1e-12)
+    assert sum(properties.region_areas(m).values()) == pytest.approx(m.area, rel=1e-12)
 
 
 def test_pathfinder_like_parameters():

@@ -6,8 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from aeroshell.geometry import mesh as gmesh
-from aeroshell.geometry import shapes
+from aeroshell.geometry import properties, shapes
 from aeroshell.geometry import tension_cone as tc
 
 
@@ -35,7 +34,7 @@ def test_meshed_meridian_satisfies_membrane_equilibrium():
     assert tc.equilibrium_residual(m.r, m.x, m.K) < 5e-3
     # the same check on the vertices of the mesh (section at θ = 0: y = r, z = 0)
     mesh = iad.build(max_edge=0.2)
-    shell_faces = mesh.faces[gmesh.face_regions(mesh) == "iad_shell"]
+    shell_faces = mesh.faces[properties.face_regions(mesh) == "iad_shell"]
     v = mesh.vertices[np.unique(shell_faces)]
     v = v[(np.abs(v[:, 2]) < 1e-12) & (v[:, 1] > 0)]
     order = np.argsort(v[:, 1])
@@ -66,7 +65,7 @@ def test_deployed_diameter_and_regions():
         m = v.build()
         assert m.is_watertight and m.volume > 0
         assert 2 * m.bounds[1][1] == pytest.approx(d, rel=1e-3)
-        areas = gmesh.region_areas(m)
+        areas = properties.region_areas(m)
         assert {"nose", "forebody", "iad_shell", "torus", "iad_back", "backshell"} <= set(areas)
         assert areas["iad_shell"] == pytest.approx(v.properties()["shell_area"], rel=5e-3)
         assert v.reference_area == pytest.approx(math.pi * d * d / 4)
@@ -106,7 +105,7 @@ def test_a_shell_longer_than_its_diameter_is_refused_with_the_valid_attachment_r
     import re
     import warnings
 
-    from aeroshell.geometry.iad import IAD_SHELL_LENGTH_MAX_RATIO
+    from aeroshell.geometry._iad import IAD_SHELL_LENGTH_MAX_RATIO
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # no overflow warning on the way
@@ -141,11 +140,11 @@ def test_iad_on_the_ellipsled(d):
     assert v.attachment() == (5.0, sled.nose_length)
     m = v.build()
     assert m.is_watertight and m.is_winding_consistent and m.volume > sled.analytic()["volume"]
-    areas = gmesh.region_areas(m)
+    areas = properties.region_areas(m)
     assert {"nose", "iad_shell", "torus", "iad_back", "body", "base"} == set(areas)
     assert areas["nose"] == pytest.approx(sled.analytic()["areas"]["nose"], rel=3e-3)
     assert areas["iad_shell"] == pytest.approx(v.properties()["shell_area"], rel=5e-3)
-    assert gmesh.projected_area(m) == pytest.approx(v.reference_area, rel=1e-3)
+    assert properties.projected_area(m) == pytest.approx(v.reference_area, rel=1e-3)
     assert 2 * m.bounds[1][1] == pytest.approx(d, rel=1e-3)
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import trimesh
 from aeroshell.geometry import mesh as gmesh
-from aeroshell.geometry import shapes
+from aeroshell.geometry import properties, shapes
 
 DIRECTIONS = [(1.0, 0.0, 0.0), (0.0, 0.0, 1.0), (0.3, 0.2, 0.9), (-1.0, 0.0, 0.0)]
 
@@ -37,33 +37,33 @@ def bodies():
 def test_silhouette_area_equals_the_union(bodies, name, direction):
     m = bodies[name]
     d = np.asarray(direction) / np.linalg.norm(direction)
-    fast = gmesh._silhouette_area(m, d)
+    fast = properties._silhouette_area(m, d)
     assert fast is not None, "the silhouette method should hold on a closed mesh"
-    assert fast == pytest.approx(gmesh._union_area(m, d), rel=1e-9)
+    assert fast == pytest.approx(properties._union_area(m, d), rel=1e-9)
 
 
 def test_overlap_is_counted_once():
     """Two unit cubes one behind the other along x: the shadow is one square, not two."""
     m = trimesh.util.concatenate([trimesh.creation.box((1, 1, 1)),
                                   trimesh.creation.box((1, 1, 1)).apply_translation((3, 0, 0))])
-    assert gmesh.projected_area(m, (1, 0, 0)) == pytest.approx(1.0, rel=1e-12)
-    assert gmesh.projected_area(m, (0, 0, 1)) == pytest.approx(2.0, rel=1e-12)
+    assert properties.projected_area(m, (1, 0, 0)) == pytest.approx(1.0, rel=1e-12)
+    assert properties.projected_area(m, (0, 0, 1)) == pytest.approx(2.0, rel=1e-12)
 
 
 def test_projected_area_is_cached_per_direction(bodies):
     m = bodies["sphere_cone"].copy()
-    a = gmesh.projected_area(m)
+    a = properties.projected_area(m)
     assert m._cache["aeroshell:projected_area:1,0,0"] == a
     m.apply_scale(2.0)  # the cache follows the mesh
-    assert gmesh.projected_area(m) == pytest.approx(4.0 * a, rel=1e-12)
+    assert properties.projected_area(m) == pytest.approx(4.0 * a, rel=1e-12)
 
 
 def test_open_mesh_falls_back_to_the_union():
     m = trimesh.creation.box((1, 2, 3))
     back = int(np.flatnonzero(m.face_normals[:, 0] > 0.5)[0])
     m.update_faces(np.arange(len(m.faces)) != back)  # a back face removed: open
-    assert gmesh._silhouette_area(m, np.array([1.0, 0, 0])) is None
-    assert gmesh.projected_area(m, (1, 0, 0)) == pytest.approx(6.0)
+    assert properties._silhouette_area(m, np.array([1.0, 0, 0])) is None
+    assert properties.projected_area(m, (1, 0, 0)) == pytest.approx(6.0)
 
 
 def test_convex_triangle_soup_is_convex(tmp_path):
@@ -73,10 +73,10 @@ def test_convex_triangle_soup_is_convex(tmp_path):
     body.export(tmp_path / "sc.stl")
     soup = trimesh.load(tmp_path / "sc.stl", process=False)
     assert not soup.is_watertight
-    assert gmesh.is_convex(soup)
+    assert properties.is_convex(soup)
     ring = trimesh.creation.torus(2.0, 0.5, major_sections=24, minor_sections=8)
     ring.export(tmp_path / "ring.stl")
-    assert not gmesh.is_convex(trimesh.load(tmp_path / "ring.stl", process=False))
+    assert not properties.is_convex(trimesh.load(tmp_path / "ring.stl", process=False))
 
 
 @pytest.mark.parametrize("shape", [
@@ -89,13 +89,13 @@ def test_convexity_from_the_meridian_agrees_with_the_mesh_test(shape):
     known = m._cache["aeroshell:is_convex"]  # set by from_profile from the meridian
     fresh = m.copy()  # no cached convexity
     assert fresh._cache["aeroshell:is_convex"] is None
-    general = gmesh._convex_closed(fresh)
+    general = properties._convex_closed(fresh)
     assert general == fresh.is_convex  # trimesh's own test
     if isinstance(shape, shapes.IADVehicle):
         assert known is None and not general
     else:
         assert known is True and general
-    assert gmesh.is_convex(m) == general
+    assert properties.is_convex(m) == general
 
 
 def test_a_concave_meridian_is_not_taken_as_convex():

@@ -2,7 +2,7 @@
 :class:`aeroshell.aero.table.AeroTable`'s coefficients and their alpha slopes interpolated at one
 angle, the aerodynamic options passed on to the panel solver, and the central-difference step of
 ``Cm_alpha`` (:data:`STEP`). Shared by :mod:`aeroshell.aero.trim` (trim angles) and
-:mod:`aeroshell.aero.trim_line` (CG trim lines).
+:mod:`aeroshell.aero._trim_line` (CG trim lines).
 
 Radians inside; moments with the README signs, about the reference's moment point unless
 moved.

@@ -14,9 +14,7 @@ from dataclasses import dataclass
 from aeroshell.checks import validate
 from aeroshell.geometry import profiles
 from aeroshell.geometry._lazy import trimesh
-from aeroshell.geometry.mesh import from_profile, sections_for
-from aeroshell.geometry.profiles import Segment
-from aeroshell.geometry.shape_base import (
+from aeroshell.geometry._shape_base import (
     SIZE_RANGE,
     _dimension,
     _edge,
@@ -24,6 +22,8 @@ from aeroshell.geometry.shape_base import (
     _RoundReference,
     _secondary,
 )
+from aeroshell.geometry.mesh import from_profile, sections_for
+from aeroshell.geometry.profiles import Segment
 
 __all__ = [
     "PATHFINDER_BACKSHELL_HALF_ANGLE_DEG",

@@ -15,11 +15,9 @@ import numpy as np
 from aeroshell.checks import validate
 from aeroshell.geometry import profiles
 from aeroshell.geometry import tension_cone as tc
+from aeroshell.geometry._ellipsled import Ellipsled
 from aeroshell.geometry._lazy import trimesh
-from aeroshell.geometry.ellipsled import Ellipsled
-from aeroshell.geometry.mesh import from_profile, sections_for
-from aeroshell.geometry.profiles import Segment
-from aeroshell.geometry.shape_base import (
+from aeroshell.geometry._shape_base import (
     SIZE_RANGE,
     _dimension,
     _edge,
@@ -27,7 +25,9 @@ from aeroshell.geometry.shape_base import (
     _RoundReference,
     _secondary,
 )
-from aeroshell.geometry.sphere_cone import SphereCone, pathfinder_like
+from aeroshell.geometry._sphere_cone import SphereCone, pathfinder_like
+from aeroshell.geometry.mesh import from_profile, sections_for
+from aeroshell.geometry.profiles import Segment
 
 #: Tension-cone defaults (aeroshell's; the paper does not tabulate its shells): shell
 #: half-angles at the attachment and the rim (deg), torus minor radius over the deployed

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 from aeroshell.checks import validate
 from aeroshell.geometry import profiles
 from aeroshell.geometry._lazy import trimesh
+from aeroshell.geometry._shape_base import _dimension, _edge, _fields
 from aeroshell.geometry.mesh import from_profile, sections_for
-from aeroshell.geometry.shape_base import _dimension, _edge, _fields
 
 __all__ = ["Ellipsled"]
 

@@ -33,8 +33,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from aeroshell.aero import panel
+from aeroshell.aero._trim_coefficients import STEP, _aero_kw, _table_at, _table_slope, moments_about
 from aeroshell.aero.panel import Reference
-from aeroshell.aero.trim_coefficients import STEP, _aero_kw, _table_at, _table_slope, moments_about
 from aeroshell.checks import validate
 
 __all__ = ["TrimLine", "trim_line"]
