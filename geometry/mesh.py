@@ -13,8 +13,7 @@ the origin, ``x`` aft along the axis, ``z`` up) with outward normals and three e
 
 Their properties (areas, volume, shadow area, convexity, validity, summary) are
 :mod:`aeroshell.geometry.properties`; reading and writing mesh files is
-:mod:`aeroshell.geometry.exchange`. Their public names are re-exported here, so
-``aeroshell.geometry.mesh.X`` keeps working.
+:mod:`aeroshell.geometry.exchange` (each name has that one path: nothing is re-exported here).
 """
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """The 3-DOF point-mass kernel (numba; arrays and floats only; it imports nothing of the
-project but its own table lookups, :mod:`aeroshell.trajectory.eom_tables`, re-exported here).
+project but its own table lookups, :mod:`aeroshell.trajectory.eom_tables`).
 
 State ``y`` (:data:`NY` = 8): radius r (m), east longitude (rad), planetocentric latitude
 (rad), speed relative to the rotating planet V (m/s), flight-path angle gamma (rad, positive

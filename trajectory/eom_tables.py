@@ -2,7 +2,7 @@
 the atmosphere (cubic Hermite in ln rho, ln p, T on a uniform altitude grid, exponential
 beyond both ends), 1-D and 2-D interpolation with bisection, and the heating grid (ln q over
 ln rho, ln V, bilinear with linear extrapolation). :mod:`aeroshell.trajectory.eom` inlines them into
-its right-hand side; they are re-exported there.
+its right-hand side (callers outside the kernel import them from here).
 """
 
 from __future__ import annotations

@@ -22,42 +22,10 @@ from collections.abc import Sequence
 
 import numpy as np
 from aeroshell.viewer import _meshcat as mc
+from aeroshell.viewer.drawing import SceneSummary, scene_commands
+from aeroshell.viewer.views import VehicleView, vehicle_view
 
-# Re-exported: the public names of the scene's parts, importable from here as before.
-from aeroshell.viewer.drawing import DEFAULT_MAX_FACES, VIEW_DIRECTION, SceneSummary, scene_commands
-from aeroshell.viewer.frames import bank_rotation, wind_rotation
-from aeroshell.viewer.views import (
-    ALPHA_RANGE_DEG,
-    Attitude,
-    TrimLine,
-    VehicleView,
-    check_alpha,
-    from_trim,
-    trim_line,
-    vehicle_view,
-    with_surface_values,
-)
-
-__all__ = [
-    "ALPHA_RANGE_DEG",
-    "Attitude",
-    "DEFAULT_MAX_FACES",
-    "SceneSummary",
-    "TrimLine",
-    "VIEW_DIRECTION",
-    "VehicleView",
-    "bank_rotation",
-    "build_scene",
-    "check_alpha",
-    "from_trim",
-    "scene_commands",
-    "trim_line",
-    "vehicle_view",
-    "wind_rotation",
-    "with_surface_values",
-    "write_html",
-    "write_page",
-]
+__all__ = ["build_scene", "write_html", "write_page"]
 
 
 def build_scene(views_or_meshes, alpha_deg: float | Sequence[float] | None = None, **kwargs

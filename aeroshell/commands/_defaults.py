@@ -25,7 +25,7 @@ PATHFINDER_BACKSHELL_TOP_RATIO = 0.275
 IAD_ATTACH_ANGLE_DEG = 60.0
 IAD_RIM_ANGLE_DEG = 75.0
 IAD_TORUS_MINOR_RATIO = 0.04
-#: ``aeroshell.viewer.scene.DEFAULT_MAX_FACES``, ``aeroshell.viewer.server.DEFAULT_PORT``
+#: ``aeroshell.viewer.drawing.DEFAULT_MAX_FACES``, ``aeroshell.viewer.server.DEFAULT_PORT``
 VIEWER_MAX_FACES = 40_000
 VIEWER_PORT = 7000
 

@@ -121,11 +121,12 @@ def run(args: argparse.Namespace) -> int:
     from aeroshell.aero import flow
     from aeroshell.aero.flow import Gas
     from aeroshell.viewer import scene
+    from aeroshell.viewer import views as vviews
 
     validate.choice("--model", args.model, flow.MODELS)
     if args.alpha is not None:
         for a in _args.floats(args.alpha, "--alpha"):
-            scene.check_alpha(float(a), "--alpha")
+            vviews.check_alpha(float(a), "--alpha")
     playback = _playback(args)
     _heat_options(args)
     flight = None
@@ -163,7 +164,7 @@ def run(args: argparse.Namespace) -> int:
         views = []
         for name, mesh, alpha in zip(args.meshes, meshes, alphas, strict=True):
             label = Path(name).stem if Path(name).exists() else name
-            views.append(scene.vehicle_view(
+            views.append(vviews.vehicle_view(
                 mesh, alpha, beta, mach, model=args.model, label=label, gas=gas,
                 trim=None if args.no_trim else "auto", cg=cg))
         if heat is not None:

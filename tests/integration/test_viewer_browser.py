@@ -12,7 +12,7 @@ import os
 import numpy as np
 import pytest
 from aeroshell.geometry import shapes
-from aeroshell.viewer import browser, colours, scene
+from aeroshell.viewer import browser, colours, scene, views
 
 
 def _need_chromium() -> None:
@@ -26,7 +26,7 @@ def _need_chromium() -> None:
 @pytest.fixture(scope="module")
 def cone_view():
     mesh = shapes.pathfinder_like(10.0).build(max_edge=0.3)
-    return scene.vehicle_view(mesh, -19.3, label="10 m sphere-cone")
+    return views.vehicle_view(mesh, -19.3, label="10 m sphere-cone")
 
 
 def _pixels(png) -> np.ndarray:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 from aeroshell.viewer import _meshcat as mc
-from aeroshell.viewer import scene
+from aeroshell.viewer import scene, views
 from aeroshell.viewer.drawing import scene_commands
 from aeroshell.viewer.server import NOT_AUTHORISED, LiveServer
 
@@ -95,7 +95,7 @@ def _listening_tcp_ports(pid: int) -> set[int]:
     return ports
 
 
-def _box_view(label: str) -> scene.VehicleView:
+def _box_view(label: str) -> views.VehicleView:
     import numpy as np
     import trimesh
 
@@ -104,7 +104,7 @@ def _box_view(label: str) -> scene.VehicleView:
     cp = np.clip(-body.face_normals[:, 0], 0, None) * 1.8
     coeffs = {"CA": 1.4, "CY": 0.0, "CN": -0.1, "CD": 1.35, "CL": 0.4, "Cl": 0.0,
               "Cm": 0.05, "Cn": 0.0, "LD": 0.296, "CS": 0.0}
-    return scene.VehicleView(mesh=body, cp=cp, coefficients=coeffs, alpha_deg=-10.0,
+    return views.VehicleView(mesh=body, cp=cp, coefficients=coeffs, alpha_deg=-10.0,
                              reference_length=1.0, label=label, trim=None)
 
 

@@ -51,7 +51,7 @@ def test_help_imports_no_heavy_library(command):
 def test_help_defaults_mirror_the_library():
     from aeroshell.aero import flow
     from aeroshell.geometry import shapes
-    from aeroshell.viewer import scene, server
+    from aeroshell.viewer import drawing, server
 
     from aeroshell import cases
     from aeroshell.commands import _defaults as d
@@ -63,7 +63,7 @@ def test_help_defaults_mirror_the_library():
     assert d.IAD_ATTACH_ANGLE_DEG == shapes.IAD_ATTACH_ANGLE_DEG
     assert d.IAD_RIM_ANGLE_DEG == shapes.IAD_RIM_ANGLE_DEG
     assert d.IAD_TORUS_MINOR_RATIO == shapes.IAD_TORUS_MINOR_RATIO
-    assert d.VIEWER_MAX_FACES == scene.DEFAULT_MAX_FACES
+    assert d.VIEWER_MAX_FACES == drawing.DEFAULT_MAX_FACES
     assert d.VIEWER_PORT == server.DEFAULT_PORT
     assert d.case_names() == cases.names()
 

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
-from aeroshell.viewer import flight, scene
+from aeroshell.viewer import flight, frames
 from scipy.spatial.transform import Rotation
 from synthetic_flight import synthetic_history
 from test_viewer_scene import _fake_view
@@ -164,6 +164,6 @@ def test_read_history_parquet_csv_and_bad_files(history, tmp_path):
 
 
 def test_bank_rotation_turns_lift_to_the_right():
-    assert np.allclose(scene.bank_rotation(90.0) @ [0, 0, 1], [0, 1, 0])
-    assert np.allclose(scene.bank_rotation(-90.0) @ [0, 0, 1], [0, -1, 0])
-    assert np.allclose(scene.bank_rotation(37.0) @ [1, 0, 0], [1, 0, 0])  # about the flow
+    assert np.allclose(frames.bank_rotation(90.0) @ [0, 0, 1], [0, 1, 0])
+    assert np.allclose(frames.bank_rotation(-90.0) @ [0, 0, 1], [0, -1, 0])
+    assert np.allclose(frames.bank_rotation(37.0) @ [1, 0, 0], [1, 0, 0])  # about the flow

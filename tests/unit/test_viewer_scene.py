@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 import trimesh
 from aeroshell.viewer import _meshcat as mc
-from aeroshell.viewer import colours, scene
+from aeroshell.viewer import colours, drawing, frames, scene, views
 from aeroshell.viewer.decimate import display_mesh
 
 
-def _fake_view(trim: bool = True, label: str = "test body") -> scene.VehicleView:
+def _fake_view(trim: bool = True, label: str = "test body") -> views.VehicleView:
     """A capsule-like body with made-up Cp and coefficients (no aerodynamics run)."""
     body = trimesh.creation.capsule(height=4.0, radius=1.0, count=[16, 16])
     body.apply_transform(trimesh.transformations.rotation_matrix(math.pi / 2, [0, 1, 0]))
@@ -24,9 +24,9 @@ def _fake_view(trim: bool = True, label: str = "test body") -> scene.VehicleView
     line = None
     if trim:
         x = np.linspace(0.5, 5.5, 21)
-        line = scene.TrimLine(points=np.column_stack([x, 0.1 * x - 0.3]),
+        line = views.TrimLine(points=np.column_stack([x, 0.1 * x - 0.3]),
                               cm_alpha=np.linspace(-0.4, 0.2, 21), alpha_deg=-19.3)
-    return scene.VehicleView(mesh=body, cp=cp, coefficients=coeffs, alpha_deg=-19.3,
+    return views.VehicleView(mesh=body, cp=cp, coefficients=coeffs, alpha_deg=-19.3,
                              reference_length=2.0, label=label, trim=line)
 
 
@@ -36,7 +36,7 @@ def _paths(summary) -> set[str]:
 
 def test_wind_rotation_puts_flow_along_x_and_lift_up():
     for a, b in [(-19.3, 0.0), (35.0, 0.0), (10.0, 5.0)]:
-        R = scene.wind_rotation(a, b)
+        R = frames.wind_rotation(a, b)
         assert np.allclose(R @ R.T, np.eye(3)) and np.linalg.det(R) == pytest.approx(1.0)
         ar, br = math.radians(a), math.radians(b)
         v = [math.cos(ar) * math.cos(br), -math.sin(br), math.sin(ar) * math.cos(br)]
@@ -83,7 +83,7 @@ def test_display_decimation_keeps_small_meshes_and_reduces_large_ones():
 
 
 def test_scene_contains_every_element():
-    summary = scene.scene_commands([_fake_view()])
+    summary = drawing.scene_commands([_fake_view()])
     paths = _paths(summary)
     group = "/aeroshell/0-test-body"
     for part in ["body/vehicle", "freestream", "forces/lift", "forces/drag", "forces/resultant",
@@ -98,7 +98,7 @@ def test_scene_contains_every_element():
 
 
 def test_side_by_side_and_no_trim_line():
-    summary = scene.scene_commands([_fake_view(label="a"), _fake_view(trim=False, label="b")])
+    summary = drawing.scene_commands([_fake_view(label="a"), _fake_view(trim=False, label="b")])
     paths = _paths(summary)
     assert "/aeroshell/0-a/body/vehicle" in paths and "/aeroshell/1-b/body/vehicle" in paths
     assert "/aeroshell/1-b/body/trim_line/cm_alpha" not in paths
@@ -110,7 +110,7 @@ def test_side_by_side_and_no_trim_line():
 
 def test_large_mesh_is_decimated_for_display_only():
     view = _fake_view()
-    summary = scene.scene_commands([view], max_faces=200)
+    summary = drawing.scene_commands([view], max_faces=200)
     assert "decimated for display only" in summary.messages[0]
     assert f"of {len(view.mesh.faces)} faces" in summary.messages[0]
 
@@ -127,23 +127,23 @@ def test_static_page_is_self_contained(tmp_path):
 
 def test_bad_input_is_a_value_error():
     with pytest.raises(ValueError, match="alpha_deg"):
-        scene.check_alpha(200.0)
+        views.check_alpha(200.0)
     with pytest.raises(ValueError, match="views"):
-        scene.scene_commands([])
+        drawing.scene_commands([])
     with pytest.raises(ValueError, match="max_faces"):
-        scene.scene_commands([_fake_view()], max_faces=10)
+        drawing.scene_commands([_fake_view()], max_faces=10)
     view = _fake_view()
     view.cp = view.cp[:-1]
     with pytest.raises(ValueError, match="one value per face"):
-        scene.scene_commands([view])
+        drawing.scene_commands([view])
     with pytest.raises(ValueError, match="trim line points"):
-        scene.TrimLine(points=np.zeros((1, 2)), cm_alpha=np.zeros(1), alpha_deg=0.0).xyz()
+        views.TrimLine(points=np.zeros((1, 2)), cm_alpha=np.zeros(1), alpha_deg=0.0).xyz()
 
 
 def test_attitude_playback_animates_body_and_forces():
-    att = scene.Attitude(time=[0.0, 50.0, 100.0], alpha_deg=[-19.3, -15.0, -10.0],
+    att = views.Attitude(time=[0.0, 50.0, 100.0], alpha_deg=[-19.3, -15.0, -10.0],
                          bank_deg=[0.0, 45.0, 90.0], duration=6.0)
-    summary = scene.scene_commands([_fake_view()], playback={0: att})
+    summary = drawing.scene_commands([_fake_view()], playback={0: att})
     anim = [c for c in summary.commands if c["type"] == "set_animation"]
     assert len(anim) == 1 and anim[0]["options"]["play"]
     paths = {a["path"] for a in anim[0]["animations"]}
@@ -155,13 +155,13 @@ def test_attitude_playback_animates_body_and_forces():
     from scipy.spatial.transform import Rotation
 
     R = Rotation.from_quat(quat[-1]["value"]).as_matrix()
-    expected = scene.bank_rotation(90.0) @ scene.wind_rotation(-10.0)
+    expected = frames.bank_rotation(90.0) @ frames.wind_rotation(-10.0)
     assert np.allclose(R, expected, atol=1e-9)
     # bank +90 deg puts the lift (body l = (-sin a, 0, cos a)) on the vehicle's right (+y)
     a = np.radians(-10.0)
     assert np.allclose(R @ [-np.sin(a), 0.0, np.cos(a)], [0.0, 1.0, 0.0], atol=1e-9)
     with pytest.raises(ValueError, match="increasing"):
-        scene.Attitude(time=[0, 0], alpha_deg=[0, 0], bank_deg=[0, 0]).checked()
+        views.Attitude(time=[0, 0], alpha_deg=[0, 0], bank_deg=[0, 0]).checked()
 
 
 def test_write_html_from_meshes_with_labels(tmp_path):
