@@ -265,6 +265,11 @@ class FuturesExecutor:
 
     ``workers`` is the executor's ``_max_workers`` where it has one (the process and thread
     pools, loky), else the Dask client's thread count, else 1; pass it to say otherwise.
+
+    loky's ``get_reusable_executor()`` is a process-wide singleton that joblib (and so the
+    ``"joblib"`` executor) reuses when its arguments match: shut it down
+    (``shutdown(wait=True)``) before this process uses joblib again, or joblib finds a pool
+    without its temporary-folder manager.
     """
 
     name = "futures"

@@ -153,6 +153,10 @@ def test_a_study_runs_on_the_ecosystems_executors(tmp_path, evaluator_module):
             with Store(tmp_path / name, s.as_dict()) as store:
                 assert {r["case_id"]: r["result"] for r in store.rows()} == want, name
         pools["process-pool"].shutdown()
+        # loky's reusable executor is a process-wide singleton that joblib reuses when its
+        # arguments match: left running without joblib's temporary-folder manager, it breaks
+        # the next joblib pool of this process (the caller's pool, the caller shuts it down)
+        pools["loky"].shutdown(wait=True)
 
 
 def test_dask_workers_run_numba_single_threaded():
