@@ -9,7 +9,8 @@
 - :func:`sensitivity`: payload change for each sizing model +10 % (Figure 16).
 - :func:`fpa`: payload change against the flight-path-angle offset (section IV.E).
 
-Each returns ``[(name, png bytes)]`` (empty when the frame lacks the columns it needs).
+Each returns ``[(name, png bytes)]`` (empty when the frame lacks the columns it needs);
+:func:`figures` gives them all as matplotlib Figures instead.
 """
 
 from __future__ import annotations
@@ -31,7 +32,8 @@ def _png(fig) -> bytes:
     return png_bytes(fig)
 
 
-def fig8(frame):
+def fig8(frame, render=None):
+    render = render or _png
     if hl._trades(frame) is None:
         return []
     from aeroshell.geometry.plotting import subplots
@@ -56,15 +58,16 @@ def fig8(frame):
     b.plot([80], [10.8], "kP", ms=9, label="paper: 10.8 t (ellipsled, orbit)")
     b.legend(fontsize=7)
     fig.suptitle("Best payload over the decelerators (paper Figure 8)", fontsize=10)
-    return [("fig08_payload_best", _png(fig))]
+    return [("fig08_payload_best", render(fig))]
 
 
-def fig10_13(frame):
+def fig10_13(frame, render=None):
+    render = render or _png
     f = hl._trades(frame)
     if f is None or not any(((f["vehicle"] == veh) & (f["entry_velocity_kms"] == v)).any()
                             for veh, v in _STYLE):
         return []  # not a study of these shapes and speeds: no four empty panels
-    return [("fig10_13_payload_by_decelerator", _png(fig10_13_figure(f)))]
+    return [("fig10_13_payload_by_decelerator", render(fig10_13_figure(f)))]
 
 
 def fig10_13_figure(f):
@@ -94,7 +97,8 @@ def fig10_13_figure(f):
     return fig
 
 
-def breakdown(frame):
+def breakdown(frame, render=None):
+    render = render or _png
     f = hl._trades(frame)
     if f is None or f.empty:
         return []
@@ -106,12 +110,8 @@ def breakdown(frame):
             labels.append(f"{name.split(',')[0]}, {'orbit' if v == 4.0 else 'direct'}, "
                           f"{m:g} t, {dec}")
             fr.append([float(r.get(f"fraction_{k}", 0.0)) for k in _ROWS])
-    return [("fig09_mass_breakdown", _bars(labels, fr, _ROWS,
-                                            "Mass fractions of the best cases (paper Fig. 9)"))]
-
-
-def _bars(labels, fractions, keys, title):
-    return _png(bars_figure(labels, fractions, keys, title))
+    return [("fig09_mass_breakdown", render(bars_figure(
+        labels, fr, _ROWS, "Mass fractions of the best cases (paper Fig. 9)")))]
 
 
 def bars_figure(labels, fractions, keys, title):
@@ -137,7 +137,8 @@ def bars_figure(labels, fractions, keys, title):
     return fig
 
 
-def scaling(frame):
+def scaling(frame, render=None):
+    render = render or _png
     if "scale" not in frame or "payload_t" not in frame:
         return []
     f = frame[frame["status"] == "ok"].sort_values("scale", ascending=False)
@@ -152,11 +153,12 @@ def scaling(frame):
           for (_, r), m in zip(f.iterrows(), m0 if hasattr(m0, "__iter__") else [m0] * len(f),
                                strict=True)]
     names = ("structure", "TPS", "backshell", "payload")
-    return [("fig15_ellipsled_scaling", _bars(labels, fr, names,
-                                               "Photographically scaled ellipsleds (Fig. 15)"))]
+    return [("fig15_ellipsled_scaling", render(bars_figure(
+        labels, fr, names, "Photographically scaled ellipsleds (Fig. 15)")))]
 
 
-def sensitivity(frame):
+def sensitivity(frame, render=None):
+    render = render or _png
     if "perturb" not in frame or "payload_t" not in frame:
         return []
     from aeroshell.geometry.plotting import subplots
@@ -191,10 +193,11 @@ def sensitivity(frame):
     ax.set_title("Each sizing model +10 %, re-optimised (paper Fig. 16)", fontsize=10)
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3, axis="y")
-    return [("fig16_sensitivity", _png(fig))]
+    return [("fig16_sensitivity", render(fig))]
 
 
-def fpa(frame):
+def fpa(frame, render=None):
+    render = render or _png
     if "delta_payload" not in frame or "fpa_offset_deg" not in frame:
         return []  # delta_payload alone: a sensitivity study's (from_nominal)
     from aeroshell.geometry.plotting import subplots
@@ -207,12 +210,19 @@ def fpa(frame):
     ax.set_xlabel("FPA offset (deg)")
     ax.set_ylabel("payload - nominal (kg)")
     ax.legend(fontsize=7)
-    return [("fpa_dispersion", _png(fig))]
+    return [("fpa_dispersion", render(fig))]
 
 
-def all_figures(frame) -> list[tuple[str, bytes]]:
-    """Every figure the frame has the columns for."""
+def all_figures(frame, render=None) -> list[tuple[str, bytes]]:
+    """Every figure the frame has the columns for, as PNG bytes (``render`` turns a Figure
+    into what is returned; default :func:`_png`)."""
     out = []
     for fn in (fig8, fig10_13, breakdown, scaling, sensitivity, fpa):
-        out += fn(frame)
+        out += fn(frame, render)
     return out
+
+
+def figures(frame) -> dict:
+    """The same figures as matplotlib Figures (made without pyplot), to restyle or show in a
+    notebook: ``{name: Figure}``."""
+    return dict(all_figures(frame, render=lambda fig: fig))

@@ -82,3 +82,17 @@ def test_the_breakdown_legend_covers_no_bar():
     legend = ax.get_legend().get_window_extent()
     axes_box = ax.get_window_extent()
     assert legend.y0 >= axes_box.y1 - 1.0  # above the axes, where no bar is drawn
+
+
+def test_the_paper_figures_come_as_matplotlib_figures_too():
+    """``figures.figures`` gives the report's figures as Figures (to restyle in a notebook),
+    the same names as the PNGs, and a Figure drawn to PNG gives the report's bytes."""
+    from matplotlib.figure import Figure
+
+    from aeroshell.geometry.plotting import png_bytes
+
+    frame = _frame()
+    pngs = dict(figures.all_figures(frame))
+    figs = figures.figures(frame)
+    assert set(figs) == set(pngs) and all(isinstance(f, Figure) for f in figs.values())
+    assert png_bytes(figs["fig08_payload_best"]) == pngs["fig08_payload_best"]
