@@ -105,18 +105,9 @@ def _env(tmpdir: Path) -> dict:
 
 def session(sid: int) -> list[int]:
     """Live processes (not zombies) whose session id is ``sid``."""
-    out = []
-    for d in Path("/proc").iterdir():
-        if not d.name.isdigit():
-            continue
-        try:
-            stat = (d / "stat").read_text()
-        except OSError:
-            continue
-        fields = stat[stat.rindex(")") + 2:].split()
-        if fields[0] != "Z" and int(fields[3]) == sid:
-            out.append(int(d.name))
-    return out
+    from aeroshell.commands._interrupt import session_processes
+
+    return session_processes(sid)
 
 
 def _kill_session(sid: int) -> None:

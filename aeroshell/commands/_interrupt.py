@@ -210,8 +210,9 @@ def quiet_trackers() -> None:
         os.environ["PYTHONWARNINGS"] = ",".join(x for x in (current, TRACKER_FILTER) if x)
 
 
-def _children_by_parent() -> dict[int, list[int]]:
-    tree: dict[int, list[int]] = {}
+def _proc_stats():
+    """``(pid, fields)`` of every process in ``/proc``, ``fields`` its ``stat`` after the
+    command name (state, ppid, pgrp, session, ...); nothing where there is no ``/proc``."""
     with contextlib.suppress(OSError):
         for entry in os.scandir("/proc"):
             if not entry.name.isdigit():
@@ -221,9 +222,21 @@ def _children_by_parent() -> dict[int, list[int]]:
                     stat = fh.read()
             except OSError:
                 continue
-            fields = stat[stat.rindex(b")") + 2:].split()
-            tree.setdefault(int(fields[1]), []).append(int(entry.name))
+            yield int(entry.name), stat[stat.rindex(b")") + 2:].split()
+
+
+def _children_by_parent() -> dict[int, list[int]]:
+    tree: dict[int, list[int]] = {}
+    for pid, fields in _proc_stats():
+        tree.setdefault(int(fields[1]), []).append(pid)
     return tree
+
+
+def session_processes(sid: int) -> list[int]:
+    """The live processes (not zombies) whose session id is ``sid``: a command started in a
+    session of its own, its workers and their resource trackers (they keep the session when
+    orphaned)."""
+    return [pid for pid, f in _proc_stats() if f[0] != b"Z" and int(f[3]) == sid]
 
 
 def descendants(pid: int | None = None) -> list[int]:

@@ -18,6 +18,8 @@ from pathlib import Path
 
 import pytest
 
+from aeroshell.commands import _interrupt
+
 ROOT = Path(__file__).resolve().parents[2]
 
 pytestmark = pytest.mark.skipif(not os.path.isdir("/proc/self"),
@@ -50,17 +52,7 @@ GONE_WITHIN = 5.0
 
 
 def _session(sid: int) -> list[int]:
-    out = []
-    for d in Path("/proc").iterdir():
-        if d.name.isdigit():
-            try:
-                stat = (d / "stat").read_text()
-            except OSError:
-                continue
-            fields = stat[stat.rindex(")") + 2:].split()
-            if fields[0] != "Z" and int(fields[3]) == sid:
-                out.append(int(d.name))
-    return out
+    return _interrupt.session_processes(sid)
 
 
 def _cmdline(pid: int) -> str:

@@ -87,9 +87,8 @@ def test_the_breakdown_legend_covers_no_bar():
 def test_the_paper_figures_come_as_matplotlib_figures_too():
     """``figures.figures`` gives the report's figures as Figures (to restyle in a notebook),
     the same names as the PNGs, and a Figure drawn to PNG gives the report's bytes."""
-    from matplotlib.figure import Figure
-
     from aeroshell.geometry.plotting import png_bytes
+    from matplotlib.figure import Figure
 
     frame = _frame()
     pngs = dict(figures.all_figures(frame))
