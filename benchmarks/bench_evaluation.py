@@ -1,0 +1,118 @@
+"""The sizing GA's evaluation of one MSL design, three ways in this process, and the import
+cost of the flying and sizing modules (issue 20).
+
+Prints, with the machine (CPU model, family, model) and its measured clock
+(:mod:`roof`: integer xor-add chain), for 40 random designs of the built-in ``msl`` case:
+
+* ``DataFrame history``: fly with the pandas history (the path before), size, constrain;
+* ``columns history``: :func:`aeroshell.sizing.flight_sizing.evaluate_design` (numpy columns);
+* ``fly, no history``: the flight alone without any history (the floor of the others);
+
+each as best and median thread CPU per evaluation over ``--repeats`` passes (the three in
+turn, so that load drifts hit all alike), their ratios, and cycles per evaluation at the
+measured clock (the evaluation is one serial chain: the clock is its roof). Then the wall
+time of a fresh ``python -c "import ..."`` of ``trajectory.flight_case`` and
+``sizing.flight_sizing`` (best and median of ``--imports`` runs), and whether that import
+pulls trimesh or scipy.interpolate.
+
+Run: ``python benchmarks/bench_evaluation.py [--repeats 7] [--imports 5]`` (about 30 s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import machine  # noqa: E402  (benchmarks/machine.py)
+import roof  # noqa: E402  (benchmarks/roof.py)
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=7)
+    ap.add_argument("--imports", type=int, default=5)
+    a = ap.parse_args(argv)
+
+    import numpy as np
+    from aeroshell.sizing import constraints as cs
+    from aeroshell.sizing import flight_sizing as fs
+    from aeroshell.sizing import ledger as lg
+    from aeroshell.trajectory import fly as tfly
+
+    print(machine.describe())
+    clock = roof.measure(quick=True)["clock_Hz"]
+    p = fs.load("msl")
+    lo = np.array([v.lower for v in p.variables])
+    hi = np.array([v.upper for v in p.variables])
+    xs = list(lo + np.random.default_rng(0).random((40, lo.size)) * (hi - lo))
+
+    def flight(x):
+        f = fs.apply(p.flight, p.variables, x)
+        return dataclasses.replace(f, jettison=lg.Jettison(p.sizing)) \
+            if p.sizing.fly_jettisons else f
+
+    def dataframe(x):  # the evaluation as it was: the pandas history
+        res = tfly.fly(flight(x), history=True, stride=5)
+        led = lg.size_flight(res, p.sizing)
+        return led.payload, [c.value for c in cs.evaluate(res, led, crew=p.crew,
+                                                           curve=p.curve, user=p.user)]
+
+    def columns(x):
+        e = fs.evaluate_design(x, p)
+        return e.objective, [c.value for c in e.constraints]
+
+    def bare(x):
+        return tfly.fly(flight(x), history=False).summary["feasible"]
+
+    same = all(dataframe(x) == columns(x) for x in xs)  # also the warm-up
+    runs = {"DataFrame history": dataframe, "columns history": columns,
+            "fly, no history": bare}
+    times = {k: [] for k in runs}
+    for _ in range(a.repeats):
+        for name, fn in runs.items():
+            t = time.thread_time()
+            for x in xs:
+                fn(x)
+            times[name].append((time.thread_time() - t) / len(xs))
+    base = min(times["fly, no history"])
+    print(f"MSL GA evaluation, {len(xs)} designs x {a.repeats} passes (thread CPU; clock "
+          f"{clock / 1e9:.2f} GHz measured); payloads and constraints identical: {same}")
+    print(f"{'path':<20s} {'best ms':>8s} {'median ms':>10s} {'x fly alone':>12s} "
+          f"{'Mcycles':>8s} {'eval/s/core':>12s}")
+    for name, ts in times.items():
+        b = min(ts)
+        print(f"{name:<20s} {b * 1e3:8.3f} {statistics.median(ts) * 1e3:10.3f} "
+              f"{b / base:12.2f} {b * clock / 1e6:8.2f} {1 / b:12.0f}")
+    med = {k: statistics.median(v) for k, v in times.items()}
+    df, col = min(times["DataFrame history"]), min(times["columns history"])
+    print(f"columns against DataFrame: {df / col:.2f} x faster (best), "
+          f"{med['DataFrame history'] / med['columns history']:.2f} x (median)")
+
+    code = ("import sys, time; t = time.perf_counter(); "
+            "import aeroshell.trajectory.flight_case, aeroshell.sizing.flight_sizing; "
+            "import json; print(json.dumps([time.perf_counter() - t, "
+            "'trimesh' in sys.modules, 'scipy.interpolate' in sys.modules]))")
+    walls, heavy = [], None
+    for _ in range(a.imports):
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             cwd=ROOT, check=True).stdout
+        w, tm, si = json.loads(out.strip().splitlines()[-1])
+        walls.append(w)
+        heavy = (tm, si)
+    print(f"import trajectory.flight_case + sizing.flight_sizing: best {min(walls):.3f} s, "
+          f"median {statistics.median(walls):.3f} s, max {max(walls):.3f} s over {a.imports} "
+          f"fresh interpreters; trimesh imported {heavy[0]}, scipy.interpolate {heavy[1]}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
