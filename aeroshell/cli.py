@@ -46,20 +46,6 @@ def build_parser():
     return parser
 
 
-def plain_text(text: str) -> str:
-    """Help text without Sphinx markup (:func:`aeroshell._parser.plain_text`)."""
-    from aeroshell._parser import plain_text as plain
-
-    return plain(text)
-
-
-def default_text(value) -> str:
-    """A default as ``--help`` shows it (:func:`aeroshell._parser.default_text`)."""
-    from aeroshell._parser import default_text as text
-
-    return text(value)
-
-
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
     """Warnings as one line for a CLI user: ``aeroshell: warning: ...`` (no source line)."""
     print(f"aeroshell: warning: {message}", file=sys.stderr if file is None else file)

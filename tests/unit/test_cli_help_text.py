@@ -12,7 +12,7 @@ from importlib import metadata
 
 import pytest
 
-from aeroshell import cli
+from aeroshell import _parser, cli
 
 
 def _parsers():
@@ -68,7 +68,7 @@ def test_a_range_starting_with_minus_says_to_use_the_equals_form(capsys):
 
 
 def _shows_default(text: str, value) -> bool:
-    t = re.escape(cli.default_text(value))
+    t = re.escape(_parser.default_text(value))
     return re.search(rf"(\[|default:? |= ){t}(\]|\)|,|;|\s|$)", text) is not None
 
 
@@ -108,7 +108,7 @@ def test_no_sphinx_markup_in_help(name, parser):
 def test_markup_removal_keeps_flag_tables_aligned():
     text = ("``--alpha``         angles\n"
             "``-o/--output``     the table; see :mod:`aeroshell.aero.flow`\n")
-    out = cli.plain_text(text)
+    out = _parser.plain_text(text)
     assert out == ("--alpha             angles\n"
                    "-o/--output         the table; see aeroshell.aero.flow\n")
 
