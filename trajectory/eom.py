@@ -61,6 +61,7 @@ from aeroshell.trajectory.eom_tables import (
     atm_rho_t,
     heat_rate_ln_h,
     interp1_h,
+    runtime_int,
 )
 from numba import njit
 from numba.core import cgutils
@@ -552,9 +553,9 @@ def integrate(y0, t0, t_end, dt, p, atm, atmp, am, cd, lnkn, cl, d2m, d2cd, srp_
         if step % stride == 0 and n < nmax:
             _write_row(out, n, t, y, aux)
             n += 1
-        _track(w, 0, t, aux[A_ACC])
-        _track(w, 1, t, aux[A_HEAT])
-        _track(w, 2, t, aux[A_QDYN])
+        _track(w, runtime_int(0), t, aux[A_ACC])
+        _track(w, runtime_int(1), t, aux[A_HEAT])
+        _track(w, runtime_int(2), t, aux[A_QDYN])
         if status != ST_TEND or t >= t_end - 1e-12:
             break
         if aux[A_ALT] < p[P_ALT_FLOOR]:
@@ -568,9 +569,9 @@ def integrate(y0, t0, t_end, dt, p, atm, atmp, am, cd, lnkn, cl, d2m, d2cd, srp_
     if n > 0 and out[n - 1, C_T] != t and n < nmax:
         _write_row(out, n, t, y, aux)
         n += 1
-    _refine(w, 0, stats, S_ACC, S_ACC_T)
-    _refine(w, 1, stats, S_HEAT, S_HEAT_T)
-    _refine(w, 2, stats, S_QDYN, S_QDYN_T)
+    _refine(w, runtime_int(0), stats, runtime_int(S_ACC), runtime_int(S_ACC_T))
+    _refine(w, runtime_int(1), stats, runtime_int(S_HEAT), runtime_int(S_HEAT_T))
+    _refine(w, runtime_int(2), stats, runtime_int(S_QDYN), runtime_int(S_QDYN_T))
     if work.shape[0] == 0 or w_own.shape[0] == 0 or ix_own.shape[0] == 0:
         status = ST_FAIL  # a use: the borrowed views live to here
     return n, status, which, t

@@ -93,6 +93,15 @@ def atm_eval_many(h, atm, atmp):
     return res
 
 
+@njit(cache=True, inline="always")
+def runtime_int(k):
+    """``k`` typed as a plain int64. numba types a constant integer argument (a table index
+    such as ``H_MACH``, a row number) as that literal value and compiles the called function
+    once per value: eight compiles of :func:`_hunt` and three each of ``eom._track`` and
+    ``eom._refine``, 2.5 s of a cold start. ``k + 0`` has the same value and one type."""
+    return k + 0
+
+
 @njit(cache=True, fastmath=_FM)
 def _hunt(x, grid, mem, k):
     """The index ``lo`` with ``grid[lo] <= x < grid[lo + 1]`` (ascending ``grid``, x inside),
@@ -127,7 +136,7 @@ def _seg_h(x, grid, mem, k):
         return 0, 0.0
     if x >= grid[n - 1]:
         return n - 2, 1.0
-    lo = _hunt(x, grid, mem, k)
+    lo = _hunt(x, grid, mem, runtime_int(k))
     hi = lo + 1
     g1 = grid[hi]
     if math.isinf(g1):
@@ -173,7 +182,7 @@ def _lin_extrap_seg_h(x, grid, mem, k):
     elif x >= grid[n - 2]:
         lo = n - 2
     else:
-        lo = _hunt(x, grid, mem, k)
+        lo = _hunt(x, grid, mem, runtime_int(k))
     return lo, (x - grid[lo]) / (grid[lo + 1] - grid[lo])
 
 

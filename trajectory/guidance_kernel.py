@@ -42,7 +42,7 @@ import math
 
 import numpy as np
 from aeroshell.trajectory import eom
-from aeroshell.trajectory.eom_tables import _FM, interp1_h
+from aeroshell.trajectory.eom_tables import _FM, interp1_h, runtime_int
 from numba import njit
 
 # reference table columns (rows in ascending speed)
@@ -200,7 +200,7 @@ def fly_guided(y0, t0, t_end, dt, period, p, atm, atmp, am, cd, lnkn, cl, d2m, d
     # the aerodynamics at the start: one right-hand-side evaluation (a run of zero length)
     eom.integrate(y, t0, t0, dt, p, atm, atmp, am, cd, lnkn, cl, d2m, d2cd, srp_ct, srp_frac,
                   thr_v, thr_val, bank_m, bank_v, hr, hv, hq, no_kind, no_val, no_kind,
-                  no_kind, no_y, buf, 1, st, yend)
+                  no_kind, no_y, buf, runtime_int(1), st, yend)
     t = t0
     last = 0  # the row of out holding the state the next cycle starts from
     for j in range(eom.NOUT):
