@@ -49,14 +49,19 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--case {args.case!r} must define vehicles {BLUNT!r} and {SLENDER!r}")
     out = Path(args.output_dir)
     t0 = time.perf_counter()
-    with outputs.commit():
-        _run(args, out, outputs.folder("--output"))
+    from aeroshell import precompile
+
+    # a new machine: the flight kernel compiles in a second process meanwhile (precompile)
+    with precompile.background(("flight",)) as compiling, outputs.commit():
+        _run(args, out, outputs.folder("--output"), compiling)
     print(f"\naeroshell demo: wrote {out}/ in {time.perf_counter() - t0:.1f} s")
     return 0
 
 
-def _run(args: argparse.Namespace, out: Path, stage: Path) -> None:
-    """The pipeline, writing into the staging folder ``stage`` (renamed onto ``out``)."""
+def _run(args: argparse.Namespace, out: Path, stage: Path, compiling=None) -> None:
+    """The pipeline, writing into the staging folder ``stage`` (renamed onto ``out``);
+    ``compiling``: an :class:`aeroshell.precompile.Background` compiling the flight kernel,
+    waited for before the first flight."""
     from tqdm import tqdm
 
     from aeroshell import pipeline
@@ -131,6 +136,8 @@ def _run(args: argparse.Namespace, out: Path, stage: Path) -> None:
     bar.update()
 
     step("flights")
+    if compiling is not None:
+        compiling.wait()
     res.flights = pipeline.flights(stage)
     pf = res.flights["pathfinder"]
     say(f"fly: pathfinder: peak deceleration {pf['peak_deceleration']:.2f} m/s^2 at "
