@@ -18,7 +18,9 @@ Each group compiles its kernels by calling them as the commands do (the same arg
 types, so the same cached specialisations); a group that fails only costs the command its
 own compile later, so a failure here is reported and never fatal.
 
-    python -m aeroshell.precompile [--jobs N] [GROUP ...]     (groups: flight guided surface free-molecular crew)
+    python -m aeroshell.precompile [--jobs N] [GROUP ...]
+
+(groups: flight, guided, surface, free-molecular, crew; all by default)
 """
 
 from __future__ import annotations
@@ -78,6 +80,7 @@ def _free_molecular() -> None:
 def _crew() -> None:
     """The crew limit's time-above-level kernel (``size human``)."""
     import numpy as np
+
     from aeroshell.sizing import constraints
 
     constraints.crew_deceleration(np.array([0.0, 1.0, 2.0]), np.array([0.0, 3.0, 0.0]))

@@ -7,6 +7,7 @@ import subprocess
 import sys
 
 import pytest
+
 from aeroshell import precompile as pc
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
