@@ -23,8 +23,8 @@ dispersions`` (the cited MSL delivery, atmosphere, aerodynamics, trim and mass s
 spawned from ``--seed``, default the case's), through the same ``--workers``, with
 ``--guidance none`` (the design's open-loop bank profile, the default) or ``apollo`` (the
 Apollo entry guidance built on the design's own nominal flight), and re-sizes it on the
-``--percentile`` (default 99.87, 3 sigma) of the heat load (TPS), the peak dynamic pressure (structure), the IAD's deployment q, the descent
-propellant and the thrust; the constraints (crew limit, heat rate, T/W, touchdown, the
+``--percentile`` (default 99.87, 3 sigma) of the heat load (TPS), the peak dynamic pressure
+(structure), the IAD's deployment q, the descent propellant and the thrust; the constraints (crew limit, heat rate, T/W, touchdown, the
 parachute's Mach/q deployment window) at that percentile. ``--robust`` makes the GA optimise
 that dispersed payload under the dispersed constraints, each design flown on the same
 ``--robust-samples`` (default 16) common-random-number samples (percentile = mean + k sigma, k
