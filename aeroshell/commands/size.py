@@ -24,8 +24,8 @@ spawned from ``--seed``, default the case's), through the same ``--workers``, wi
 ``--guidance none`` (the design's open-loop bank profile, the default) or ``apollo`` (the
 Apollo entry guidance built on the design's own nominal flight), and re-sizes it on the
 ``--percentile`` (default 99.87, 3 sigma) of the heat load (TPS), the peak dynamic pressure
-(structure), the IAD's deployment q, the descent propellant and the thrust; the constraints (crew limit, heat rate, T/W, touchdown, the
-parachute's Mach/q deployment window) at that percentile. ``--robust`` makes the GA optimise
+(structure), the IAD's deployment q, the descent propellant and the thrust; the constraints
+(crew limit, heat rate, T/W, touchdown, the parachute's Mach/q deployment window) at that percentile. ``--robust`` makes the GA optimise
 that dispersed payload under the dispersed constraints, each design flown on the same
 ``--robust-samples`` (default 16) common-random-number samples (percentile = mean + k sigma, k
 the one-sided normal tolerance factor at 90 % confidence: 4.00 for 16 samples at 99.87 %);
