@@ -18,26 +18,27 @@ by table row, keys ``heatshield``, ``backshell``, ``payload``, ...), ``design``,
 (docs/sizing.md, "Case files"); ``--check`` stops after reading the sizing problem.
 
 Sizing to percentiles (issue 22; docs/sizing.md, "Sizing to percentiles"): ``--dispersed N``
-flies the optimum design N more times with the dispersions of ``aeroshell.trajectory.
-dispersions`` (the cited MSL delivery, atmosphere, aerodynamics, trim and mass sigmas; seeds
-spawned from ``--seed``, default the case's), through the same ``--workers``, with
-``--guidance none`` (the design's open-loop bank profile, the default) or ``apollo`` (the
+flies the optimum design N more times with the dispersions of
+``aeroshell.trajectory.dispersions`` (the cited MSL delivery, atmosphere, aerodynamics, trim and
+mass sigmas; seeds spawned from ``--seed``, default the case's), through the same ``--workers``,
+with ``--guidance none`` (the design's open-loop bank profile, the default) or ``apollo`` (the
 Apollo entry guidance built on the design's own nominal flight), and re-sizes it on the
 ``--percentile`` (default 99.87, 3 sigma) of the heat load (TPS), the peak dynamic pressure
 (structure), the IAD's deployment q, the descent propellant and the thrust; the constraints
-(crew limit, heat rate, T/W, touchdown, the parachute's Mach/q deployment window) at that percentile. ``--robust`` makes the GA optimise
-that dispersed payload under the dispersed constraints, each design flown on the same
-``--robust-samples`` (default 16) common-random-number samples (percentile = mean + k sigma, k
-the one-sided normal tolerance factor at 90 % confidence: 4.00 for 16 samples at 99.87 %);
-it costs 1 + M flights per GA evaluation. The JSON then has ``dispersed``: ``n``,
-``n_failed``, ``percentile``, ``method``, ``seed``, ``payload_nominal``, ``payload``,
-``payload_change`` (kg), ``feasible``, ``binding``, ``rows_nominal``/``rows`` and
-``masses_nominal``/``masses`` (kg), ``loads_nominal``/``loads_percentile``/``loads_design``
-(``heat_load_J_per_cm2``, ``q_max`` Pa, ``q_deploy`` Pa, ``propellant_fraction``,
-``thrust_per_mass`` N/kg), ``constraints`` (at the percentile), ``p_violation`` (fraction of
-samples violating each constraint, ``deploy_window`` and ``any``), ``sample_time`` (s); and
-``robust``: ``samples``, ``evaluations``, ``flights``, ``wall_time`` (s) with ``--robust``.
-The exit status is then that of the dispersed sizing (1: a constraint fails at the percentile).
+(crew limit, heat rate, T/W, touchdown, the parachute's Mach/q deployment window) at that
+percentile. ``--robust`` makes the GA optimise that dispersed payload under the dispersed
+constraints, each design flown on the same ``--robust-samples`` (default 16)
+common-random-number samples (percentile = mean + k sigma, k the one-sided normal tolerance
+factor at 90 % confidence: 4.00 for 16 samples at 99.87 %); it costs 1 + M flights per GA
+evaluation. The JSON then has ``dispersed``: ``n``, ``n_failed``, ``percentile``, ``method``,
+``seed``, ``payload_nominal``, ``payload``, ``payload_change`` (kg), ``feasible``, ``binding``,
+``rows_nominal``/``rows`` and ``masses_nominal``/``masses`` (kg),
+``loads_nominal``/``loads_percentile``/``loads_design`` (``heat_load_J_per_cm2``, ``q_max`` Pa,
+``q_deploy`` Pa, ``propellant_fraction``, ``thrust_per_mass`` N/kg), ``constraints`` (at the
+percentile), ``p_violation`` (fraction of samples violating each constraint, ``deploy_window``
+and ``any``), ``sample_time`` (s); and ``robust``: ``samples``, ``evaluations``, ``flights``,
+``wall_time`` (s) with ``--robust``. The exit status is then that of the dispersed sizing (1: a
+constraint fails at the percentile).
 """
 
 from __future__ import annotations
