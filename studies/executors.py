@@ -34,6 +34,33 @@ from aeroshell.sizing import executors as _sx
 LOCAL_CONFIG = {"distributed.nanny.pre-spawn-environ.NUMBA_NUM_THREADS": 1}
 
 
+def _refused(address: str) -> str | None:
+    """Why a ``tcp://host:port`` scheduler address refuses a connection now, else None.
+
+    Nothing listening on a port refuses at once, but Dask's client retries until its connect
+    timeout (10 s by default) before it says so: one plain TCP connection first tells a user
+    in milliseconds. Anything else (a slow network, another scheme) is left to the client."""
+    import socket
+    from urllib.parse import urlsplit
+
+    if not address.startswith("tcp://"):
+        return None
+    try:
+        u = urlsplit(address)
+        host, port = u.hostname, u.port
+    except ValueError:
+        return None
+    if not host or port is None:
+        return None
+    try:
+        with socket.create_connection((host, port), timeout=1.0):
+            return None
+    except ConnectionRefusedError as exc:
+        return str(exc)
+    except OSError:
+        return None
+
+
 class DaskExecutor:
     """A dask.distributed cluster behind the :mod:`aeroshell.sizing.executors` interface.
 
@@ -97,6 +124,9 @@ class DaskExecutor:
                 os.environ.update(saved)
             self._client = Client(self._cluster)
         else:
+            why = _refused(self.scheduler)
+            if why is not None:
+                raise ValueError(f"cannot reach the Dask scheduler at {self.scheduler!r}: {why}")
             try:
                 self._client = Client(self.scheduler, timeout=self.timeout)
             except OSError as exc:
