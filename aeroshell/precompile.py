@@ -137,8 +137,12 @@ class Background:
 
 def background(groups: tuple[str, ...] = ("flight",)) -> Background:
     """Start compiling ``groups`` in a child process if the flight kernel is not cached (and
-    nothing otherwise): ``with background() as bg: ...; bg.wait(); <fly>``."""
-    return Background(() if flight_kernel_cached() else tuple(groups))
+    nothing otherwise): ``with background() as bg: ...; bg.wait(); <fly>``.
+    ``AEROSHELL_BACKGROUND_COMPILE=0`` in the environment starts nothing (each kernel then
+    compiles where it is first called: ``benchmarks/bench_first_demo.py``'s baseline)."""
+    if os.environ.get("AEROSHELL_BACKGROUND_COMPILE", "1") == "0" or flight_kernel_cached():
+        return Background(())
+    return Background(tuple(groups))
 
 
 def _run_groups(groups: list[str], quiet: bool) -> int:

@@ -71,7 +71,7 @@ def _run(args: argparse.Namespace, out: Path, stage: Path, compiling=None) -> No
     res = pipeline.DemoResult()
     say = (lambda *a, **k: None) if args.quiet else (lambda *a, **k: tqdm.write(*a, **k))
     steps = ["meshes", "calibration", "aero databases", "trim lines", "areas", "packaging",
-             "heating", "flights", "sizing", "browser page"]
+             "heating", "browser page", "flights", "sizing"]
     bar = tqdm(total=len(steps), desc="demo", unit="step", file=sys.stderr,
                disable=args.quiet or None)
 
@@ -135,8 +135,17 @@ def _run(args: argparse.Namespace, out: Path, stage: Path, compiling=None) -> No
         f"stagnation {h['stagnation_heat_flux'] / 1e4:.1f} W/cm^2")
     bar.update()
 
+    step("browser page")
+    if not args.no_page:
+        views = [(name, analysis[name], alphas[name], res.trim[name]) for name in (BLUNT, SLENDER)]
+        res.page = pipeline.page(views, stage)
+        for line in getattr(res.page, "messages", []):
+            say(f"view: {line}")
+        say(f"view: open {out / 'vehicles.html'} in a browser (works offline)")
+    bar.update()
+
     step("flights")
-    if compiling is not None:
+    if compiling is not None:  # the page was built while the flight kernel compiled
         compiling.wait()
     res.flights = pipeline.flights(stage)
     pf = res.flights["pathfinder"]
@@ -151,14 +160,6 @@ def _run(args: argparse.Namespace, out: Path, stage: Path, compiling=None) -> No
         + ", ".join(f"{k} {v:.0f}" for k, v in ms["masses"].items()) + " kg")
     bar.update()
 
-    step("browser page")
-    if not args.no_page:
-        views = [(name, analysis[name], alphas[name], res.trim[name]) for name in (BLUNT, SLENDER)]
-        res.page = pipeline.page(views, stage)
-        for line in getattr(res.page, "messages", []):
-            say(f"view: {line}")
-        say(f"view: open {out / 'vehicles.html'} in a browser (works offline)")
-    bar.update()
     bar.close()
 
     rows = pipeline.comparison(res, BLUNT, SLENDER)
