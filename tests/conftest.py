@@ -42,6 +42,25 @@ def pytest_addoption(parser):
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: end-to-end test of many seconds (--run-slow)")
+    _write_bytecode()
+
+
+def _write_bytecode() -> None:
+    """The sources' bytecode written once into their ``__pycache__`` (git-ignored) before the
+    tests start their ~400 child processes (commands, examples, workers).
+
+    With ``PYTHONDONTWRITEBYTECODE=1`` (this environment's setting) Python reads a ``.pyc``
+    but never writes one, so every child compiled the sources it imports afresh, 0.1-0.3 s
+    each (an installed aeroshell has its ``.pyc`` from pip). ``compileall`` writes them
+    explicitly (0.6 s, then nothing while the sources are unchanged); Python checks each
+    against its source's time stamp and size, so an edited source is compiled again."""
+    import compileall
+
+    for name in ("aeroshell", "checks", "geometry", "aero", "trajectory", "sizing",
+                 "studies", "viewer", "tests", "benchmarks", "docs"):
+        folder = os.path.join(_ROOT, name)
+        if os.path.isdir(folder):
+            compileall.compile_dir(folder, quiet=1)
 
 
 def pytest_collection_modifyitems(config, items):
