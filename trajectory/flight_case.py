@@ -8,6 +8,7 @@ editable install and a source checkout); no module of the floor above is importe
 
 from __future__ import annotations
 
+import functools
 import tomllib
 from importlib import resources
 from pathlib import Path
@@ -255,9 +256,23 @@ def heating_from_table(d: dict, shape, alpha_deg: float = 0.0,
                                                               rn, "m"),
         edge=validate.choice("[flight.heating] edge", d.get("edge", "newtonian"),
                              aero_heating.EDGE_MODELS))
-    edge = d.get("max_edge", shape.reference_length / 40.0)
-    mesh = shapes.build(shape, max_edge=validate.positive("[flight.heating] max_edge", edge,
-                                                          "m"))
+    edge = validate.positive("[flight.heating] max_edge",
+                             d.get("max_edge", shape.reference_length / 40.0), "m")
+    try:
+        return _mesh_heating(shape, edge, alpha, opt, quantity)
+    except TypeError:  # a shape with an unhashable field: built, not remembered
+        return _mesh_heating.__wrapped__(shape, edge, alpha, opt, quantity)
+
+
+@functools.lru_cache(maxsize=16)
+def _mesh_heating(shape, max_edge: float, alpha: float, opt, quantity: str):
+    """The ``"mesh"`` heating model's grid, built once per process for one shape, mesh size,
+    angle, options and quantity: its database over the default (density, speed) grid costs
+    0.25 s, and a process reads one case many times (a study's worker, every case of the
+    case-file fuzz test). The grid is shared, never written (the kernels only read it)."""
+    from aeroshell.aero import heating_table
+
+    mesh = shapes.build(shape, max_edge=max_edge)
     db = heating_table.build_database(mesh, [alpha], options=opt)
     return heating.from_database(db, alpha, quantity)
 
