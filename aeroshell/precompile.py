@@ -118,7 +118,7 @@ class Background:
         self.proc = None
         if groups:
             self.proc = subprocess.Popen(
-                [sys.executable, "-m", "aeroshell.precompile", "--quiet", *groups],
+                [sys.executable, "-m", "aeroshell.precompile", "--quiet", "--if-cold", *groups],
                 stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                 stderr=subprocess.DEVNULL, env=os.environ.copy())
 
@@ -136,11 +136,12 @@ class Background:
 
 
 def background(groups: tuple[str, ...] = ("flight",)) -> Background:
-    """Start compiling ``groups`` in a child process if the flight kernel is not cached (and
-    nothing otherwise): ``with background() as bg: ...; bg.wait(); <fly>``.
-    ``AEROSHELL_BACKGROUND_COMPILE=0`` in the environment starts nothing (each kernel then
-    compiles where it is first called: ``benchmarks/bench_first_demo.py``'s baseline)."""
-    if os.environ.get("AEROSHELL_BACKGROUND_COMPILE", "1") == "0" or flight_kernel_cached():
+    """Start a child process that compiles ``groups`` if the flight kernel is not cached (it
+    looks, and ends at once if it is): ``with background() as bg: ...; bg.wait(); <fly>``.
+    The child starts before this process has imported numba, so the look costs this process
+    nothing. ``AEROSHELL_BACKGROUND_COMPILE=0`` in the environment starts nothing (each kernel
+    then compiles where it is first called: ``benchmarks/bench_first_demo.py``'s baseline)."""
+    if os.environ.get("AEROSHELL_BACKGROUND_COMPILE", "1") == "0":
         return Background(())
     return Background(tuple(groups))
 
@@ -188,6 +189,8 @@ def main(argv: list[str] | None = None) -> int:
                     help=f"what to compile: {', '.join(GROUPS)} [all]")
     ap.add_argument("--jobs", type=int, default=1, help="processes [1]")
     ap.add_argument("--quiet", action="store_true", help="print nothing but failures")
+    ap.add_argument("--if-cold", action="store_true",
+                    help="do nothing if the flight kernel is already cached")
     args = ap.parse_args(argv)
     groups = args.groups or list(GROUPS)
     bad = [g for g in groups if g not in GROUPS]
@@ -196,6 +199,8 @@ def main(argv: list[str] | None = None) -> int:
                 else f"--jobs must be 1..64, got {args.jobs}")
         print(f"precompile: {what}", file=sys.stderr)
         return 2
+    if args.if_cold and flight_kernel_cached():
+        return 0
     for g in list(groups):  # a group's prerequisite comes with it
         if _AFTER.get(g) and _AFTER[g] not in groups:
             groups.insert(groups.index(g), _AFTER[g])

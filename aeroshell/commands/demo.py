@@ -38,22 +38,24 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from aeroshell import cases
+    from aeroshell import precompile
     from aeroshell.commands._outputs import plan_outputs
 
     outputs = plan_outputs(args)  # --output: a folder, written all at once at the end
     if "\x00" in str(args.case) or not str(args.case).strip():
         raise ValueError(f"--case must name a built-in case or a .toml file, got {args.case!r}")
-    case = cases.load(args.case)
-    if BLUNT not in case.vehicles or SLENDER not in case.vehicles:
-        raise ValueError(f"--case {args.case!r} must define vehicles {BLUNT!r} and {SLENDER!r}")
-    out = Path(args.output_dir)
     t0 = time.perf_counter()
-    from aeroshell import precompile
+    # on a new machine the flight kernel compiles in a second process meanwhile (precompile)
+    with precompile.background(("flight",)) as compiling:
+        from aeroshell import cases
 
-    # a new machine: the flight kernel compiles in a second process meanwhile (precompile)
-    with precompile.background(("flight",)) as compiling, outputs.commit():
-        _run(args, out, outputs.folder("--output"), compiling)
+        case = cases.load(args.case)
+        if BLUNT not in case.vehicles or SLENDER not in case.vehicles:
+            raise ValueError(f"--case {args.case!r} must define vehicles {BLUNT!r} and "
+                             f"{SLENDER!r}")
+        out = Path(args.output_dir)
+        with outputs.commit():
+            _run(args, out, outputs.folder("--output"), compiling)
     print(f"\naeroshell demo: wrote {out}/ in {time.perf_counter() - t0:.1f} s")
     return 0
 

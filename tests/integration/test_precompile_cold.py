@@ -5,7 +5,8 @@ it (:mod:`aeroshell.precompile`) and waits for it before its first flight. The c
 child with an empty cache: the kernel is missing, the background compile starts and ends
 cleanly, the kernel is then cached, and Mars Pathfinder's flight loads it (a cache hit, no
 compile) and peaks within 1 % of the flight-measured 155.38 m/s^2 at 77.52 s
-(trajectory/data/README.md). A second ``background()`` on the warm cache starts nothing.
+(trajectory/data/README.md). A second ``background()`` on the warm cache compiles nothing
+(its child finds the kernel cached and ends; the cache keeps one file per kernel).
 
 The background compiles the guided flight too, and every kernel it compiled is in the cache
 once: numba types a constant integer argument as its literal value and compiles the callee
@@ -39,7 +40,9 @@ with pc.background(("flight", "guided")) as bg:
     bg.wait()
     rc = bg.proc.returncode if started else None
 after = pc.flight_kernel_cached()
-again = pc.background(("flight",)).proc is not None
+with pc.background(("flight",)) as bg2:  # a warm cache: the child looks and ends
+    bg2.wait()
+    again = bg2.proc.returncode
 from aeroshell.trajectory import eom, flight_case, fly
 r = fly.fly(flight_case.load("pathfinder"), history="columns")
 s = eom.integrate.stats
@@ -60,7 +63,7 @@ def test_the_background_compile_is_what_the_flight_loads(tmp_path):
     assert r.returncode == 0, r.stderr
     got = json.loads(r.stdout.strip().splitlines()[-1])
     assert got["before"] is False and got["started"] and got["rc"] == 0
-    assert got["after"] is True and got["again"] is False
+    assert got["after"] is True and got["again"] == 0
     assert got["hits"] == 1 and got["misses"] == 0  # loaded, not compiled again
     assert abs(got["peak"] / 155.38 - 1.0) < 0.01
     assert abs(got["peak_t"] - 77.52) < 0.5
