@@ -108,6 +108,24 @@ def flight_kernel_cached() -> bool:
         return True
 
 
+def _spawn(args: list[str], **kw) -> subprocess.Popen:
+    """``python -m aeroshell.precompile ARGS`` compiling the kernels of *this* aeroshell.
+
+    numba keys its cache by the source file's path, so the child must import the same copy:
+    ``-m`` puts the working folder first on ``sys.path``, and a user in a source checkout with
+    aeroshell installed (the README's commands) would have the child compile the checkout's
+    kernels while the parent runs the installed ones. The child runs in the folder holding
+    this package (``site-packages`` or the checkout), with ``NUMBA_CACHE_DIR`` made absolute."""
+    import aeroshell
+
+    env = os.environ.copy()
+    if env.get("NUMBA_CACHE_DIR"):
+        env["NUMBA_CACHE_DIR"] = os.path.abspath(env["NUMBA_CACHE_DIR"])
+    root = os.path.dirname(os.path.dirname(os.path.abspath(aeroshell.__file__)))
+    return subprocess.Popen([sys.executable, "-m", "aeroshell.precompile", *args], cwd=root,
+                            env=env, **kw)
+
+
 class Background:
     """A child process compiling ``groups`` (:func:`background`); :meth:`wait` blocks until it
     ends (its output is discarded: a failure only means the caller compiles for itself).
@@ -117,10 +135,8 @@ class Background:
         self.groups = groups
         self.proc = None
         if groups:
-            self.proc = subprocess.Popen(
-                [sys.executable, "-m", "aeroshell.precompile", "--quiet", "--if-cold", *groups],
-                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                stderr=subprocess.DEVNULL, env=os.environ.copy())
+            self.proc = _spawn(["--quiet", "--if-cold", *groups], stdin=subprocess.DEVNULL,
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
     def wait(self) -> None:
         if self.proc is not None:
@@ -208,8 +224,7 @@ def main(argv: list[str] | None = None) -> int:
     if len(jobs) == 1:
         return _run_groups(jobs[0], args.quiet)
     flag = ["--quiet"] if args.quiet else []
-    procs = [subprocess.Popen([sys.executable, "-m", "aeroshell.precompile", *flag, *j])
-             for j in jobs]
+    procs = [_spawn([*flag, *j]) for j in jobs]
     return max(p.wait() for p in procs)
 
 

@@ -44,3 +44,21 @@ def test_bad_input_is_one_line_and_exit_2(argv, what):
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and what in lines[0] and "Traceback" not in r.stderr
+
+
+def test_the_child_compiles_this_aeroshell_not_one_in_the_working_folder(tmp_path, monkeypatch):
+    """numba keys its cache by the source path: a child that imported another copy (``-m``
+    puts the working folder first, e.g. a checkout beside an installed aeroshell) would
+    compile kernels the parent never loads."""
+    fake = tmp_path / "aeroshell"
+    fake.mkdir()
+    (fake / "__init__.py").write_text("")
+    (fake / "precompile.py").write_text("import sys; print('the other copy'); sys.exit(7)\n")
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("NUMBA_CACHE_DIR", "relative_cache")
+    import subprocess as sp
+
+    p = pc._spawn(["bogus"], stdout=sp.PIPE, stderr=sp.PIPE, text=True)
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 2 and "GROUP must be one of" in err, (out, err)
+    assert "the other copy" not in out
