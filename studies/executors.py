@@ -34,6 +34,26 @@ from aeroshell.sizing import executors as _sx
 LOCAL_CONFIG = {"distributed.nanny.pre-spawn-environ.NUMBA_NUM_THREADS": 1}
 
 
+class _UnretrievedTaskAsOneLine:
+    """A filter for asyncio's logger: "Task exception was never retrieved" of the local
+    cluster's own tasks (a worker whose nanny could not start because the run was interrupted
+    meanwhile) as one line ``aeroshell: warning: dask: ...``, not the traceback asyncio logs
+    when the task is collected: a Ctrl-C during the cluster's start is "aeroshell: interrupted",
+    nothing more (tests/integration/test_cli_interrupt_workers.py)."""
+
+    def filter(self, record) -> bool:
+        exc = record.exc_info[1] if record.exc_info else None
+        if exc is not None and record.getMessage().startswith("Task exception was never"):
+            record.msg = f"aeroshell: warning: dask: {type(exc).__name__}: {exc}"
+            record.args = ()
+            record.exc_info = None
+            record.exc_text = None
+        return True
+
+
+_ONE_LINE = _UnretrievedTaskAsOneLine()
+
+
 def _refused(address: str) -> str | None:
     """Why a ``tcp://host:port`` scheduler address refuses a connection now, else None.
 
@@ -104,6 +124,11 @@ class DaskExecutor:
         from distributed import Client, LocalCluster
 
         if self.scheduler is None:
+            import logging
+
+            asyncio_log = logging.getLogger("asyncio")
+            if _ONE_LINE not in asyncio_log.filters:
+                asyncio_log.addFilter(_ONE_LINE)
             _sx.own_group_spawns()  # a terminal's Ctrl-C reaches this process, not workers
             # the nannies run in this process and put their pre-spawn environment into
             # os.environ for good (NUMBA_NUM_THREADS=1, OMP_NUM_THREADS=1, ...): give this

@@ -1,5 +1,7 @@
-"""A scheduler address nothing listens on is refused at once, before Dask's client retries it
-for its connect timeout (10 s by default): ``studies.executors._refused``."""
+"""The Dask executor's user-facing edges: a scheduler address nothing listens on is refused at
+once, before Dask's client retries it for its connect timeout (10 s by default:
+``studies.executors._refused``); a local-cluster task's unretrieved exception (a nanny that
+could not start during a Ctrl-C) is one line, not asyncio's traceback."""
 
 from __future__ import annotations
 
@@ -43,3 +45,26 @@ def test_the_executor_names_the_address_when_refused():
     else:
         raise AssertionError("a refused scheduler connected")
     assert time.perf_counter() - t0 < 5.0  # not the 30 s timeout
+
+
+def test_an_unretrieved_task_exception_is_one_line(capsys):
+    import logging
+
+    log = logging.getLogger("test-asyncio-stand-in")
+    log.propagate = False
+    handler = logging.StreamHandler()
+    log.addHandler(handler)
+    log.addFilter(sx._ONE_LINE)
+    try:
+        try:
+            raise RuntimeError("Nanny failed to start.")
+        except RuntimeError:
+            log.error("Task exception was never retrieved\nfuture: <Task>", exc_info=True)
+        log.error("another message")
+    finally:
+        log.removeHandler(handler)
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert err.splitlines() == ["aeroshell: warning: dask: RuntimeError: Nanny failed to start.",
+                                "another message"]
+
