@@ -8,11 +8,12 @@ side inlined) takes 13 s of one core, the guided flight's loop 4 s more, the pan
 kernels 2 s each. A single process compiles them one after the other while the second core
 idles.
 
-``aeroshell demo`` therefore starts the flight kernel's compile in a child process at its
-start when the cache lacks it (:func:`background`), builds its meshes, aerodynamics, trim lines
-and heating meanwhile, and waits for the child before its first flight, which then loads the
-kernel from the cache. ``.ci/run`` runs ``python -m aeroshell.precompile --jobs 2`` before the
-suite: the groups below over two processes.
+``aeroshell demo`` therefore starts a child process at its start (:func:`background`) that
+compiles the flight kernel when the cache lacks it (and ends at once when it has it), builds
+its meshes, aerodynamics, trim lines, heating and browser page meanwhile, and waits for the
+child before its first flight, which then loads the kernel from the cache. ``.ci/run`` runs
+``python -m aeroshell.precompile --jobs 2`` before the suite: the groups below over two
+processes.
 
 Each group compiles its kernels by calling them as the commands do (the same argument
 types, so the same cached specialisations); a group that fails only costs the command its
@@ -48,17 +49,22 @@ def _guided() -> None:
     fly.fly(landing.guided(flight_case.load("msl"), "apollo"), history="columns")
 
 
+def _baseline_mesh():
+    """The baseline case's 10 m sphere-cone, coarse (1 m edges): a mesh to call kernels on."""
+    from aeroshell import cases
+    from aeroshell.geometry import shapes
+
+    return shapes.build(cases.load("baseline").vehicles["sphere_cone_10m"].shape, max_edge=1.0)
+
+
 def _surface() -> None:
     """The panel and surface-heating kernels on the baseline sphere-cone (``demo``'s calls)."""
     import math
 
-    from aeroshell import cases
     from aeroshell.aero import heating as ht
     from aeroshell.aero.table import build_table
-    from aeroshell.geometry import shapes
 
-    v = cases.load("baseline").vehicles["sphere_cone_10m"]
-    mesh = shapes.build(v.shape, max_edge=1.0)
+    mesh = _baseline_mesh()
     build_table(mesh, (0.0, 10.0), (0.0,), (10.0, math.inf))
     ht.surface_heating(mesh, 1.0e-3, 5000.0, math.radians(-19.3), 0.0,
                        ht.HeatingOptions(regime="turbulent"), warn=False)
@@ -68,13 +74,9 @@ def _free_molecular() -> None:
     """The free-molecular face sums (``view --model free-molecular``, the databases' Kn axis)."""
     import math
 
-    from aeroshell import cases
     from aeroshell.aero import free_molecular as fm
-    from aeroshell.geometry import shapes
 
-    v = cases.load("baseline").vehicles["sphere_cone_10m"]
-    mesh = shapes.build(v.shape, max_edge=1.0)
-    fm.sweep(mesh, [0.0, math.radians(10.0)], flows=(fm.FreeMolecularFlow(20.0),))
+    fm.sweep(_baseline_mesh(), [0.0, math.radians(10.0)], flows=(fm.FreeMolecularFlow(20.0),))
 
 
 def _crew() -> None:

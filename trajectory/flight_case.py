@@ -259,9 +259,10 @@ def heating_from_table(d: dict, shape, alpha_deg: float = 0.0,
     edge = validate.positive("[flight.heating] max_edge",
                              d.get("max_edge", shape.reference_length / 40.0), "m")
     try:
-        return _mesh_heating(shape, edge, alpha, opt, quantity)
+        hash((shape, opt))
     except TypeError:  # a shape with an unhashable field: built, not remembered
         return _mesh_heating.__wrapped__(shape, edge, alpha, opt, quantity)
+    return _mesh_heating(shape, edge, alpha, opt, quantity)
 
 
 @functools.lru_cache(maxsize=16)

@@ -34,11 +34,17 @@ def test_bank_with_bank_deg_is_replace():
         _same(fast.mach, slow.mach)
         _same(fast.bank_deg, slow.bank_deg)
     for bad in [(0.0,) * 7 + (181.0,), (0.0,) * 7, (np.nan,) * 8]:
-        with pytest.raises(ValueError) as slow:
-            dataclasses.replace(bank, bank_deg=bad)
-        with pytest.raises(ValueError) as fast:
-            bank.with_bank_deg(bad)
-        assert str(fast.value) == str(slow.value)
+        _same_refusal(lambda b: bank.with_bank_deg(b),
+                      lambda b: dataclasses.replace(bank, bank_deg=b), bad)
+
+
+def _same_refusal(fast, slow, bad) -> None:
+    """The fast path refuses ``bad`` with the replace path's own ValueError message."""
+    with pytest.raises(ValueError) as s_err:
+        slow(bad)
+    with pytest.raises(ValueError) as f_err:
+        fast(bad)
+    assert str(f_err.value) == str(s_err.value)
 
 
 def test_retropropulsion_with_throttle_is_replace():
@@ -49,11 +55,7 @@ def test_retropropulsion_with_throttle_is_replace():
     _same(fast.throttle, slow.throttle)
     _same(fast.velocities, slow.velocities)
     for bad in [(0.5,) * 9 + (1.5,), (0.5,) * 9]:
-        with pytest.raises(ValueError) as s_err:
-            dataclasses.replace(srp, throttle=bad)
-        with pytest.raises(ValueError) as f_err:
-            srp.with_throttle(bad)
-        assert str(f_err.value) == str(s_err.value)
+        _same_refusal(srp.with_throttle, lambda b: dataclasses.replace(srp, throttle=b), bad)
 
 
 def test_flight_with_design_is_replace():
