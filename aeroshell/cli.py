@@ -67,6 +67,7 @@ def main(argv: list[str] | None = None) -> int:
         token = _interrupt.install(hard_exit=argv is None)
         if argv is None:
             _interrupt.quiet_trackers()
+            _collect_less()
         rc = _main(argv)
         if argv is None and _interrupt.was_handled():  # Ctrl-C ended the live viewer:
             _exit_now(rc)  # everything is written; skip the slow interpreter teardown
@@ -84,6 +85,24 @@ def main(argv: list[str] | None = None) -> int:
         handler = sys.modules.get("aeroshell.commands._interrupt")
         if handler is not None:
             handler.uninstall(token)
+
+
+#: The console process's first-generation collection threshold (objects allocated between
+#: collections; CPython's default 700). See :func:`_collect_less`.
+GC_THRESHOLD = 20_000
+
+
+def _collect_less() -> None:
+    """Collect reference cycles less often in the console process: numpy, numba, scipy and
+    pymoo make some 120 000 long-lived objects while they import, and at CPython's default
+    threshold a command ran ~290 collections, two of them full, 0.10-0.20 s of ``size msl``
+    (measured with ``gc.callbacks``; 9 collections and 0.05 s at this threshold). Garbage
+    cycles are still collected, in larger batches; only the console's own process is
+    changed (``main(argv)`` called from Python leaves its caller's settings alone)."""
+    import gc
+
+    _, g1, g2 = gc.get_threshold()
+    gc.set_threshold(GC_THRESHOLD, g1, g2)
 
 
 def _interrupted(argv) -> int:

@@ -169,8 +169,12 @@ def solve(planet, atmosphere, aero, heating, y0, t0: float, entry_mass: float,
     search = _prepare(ctx, gt, max(gt.dt, SEARCH_DT), h_target)
     stol = gt.tol * SEARCH_TOL_FACTOR
 
-    def fly_s(thrust):
-        return _fly(search, y0, t0, thrust, h_target, t_max, R)[1]
+    fly_search = segment.end_state(search)
+
+    def fly_s(thrust):  # the miss (m) of _fly, without a Segment per flight
+        event, y_end = fly_search(y0, t0, t0 + t_max, thrust)
+        miss = y_end[0] - R - h_target
+        return miss if event == "speed_zero" else min(miss, -20e3)
 
     m0 = float(y0[6])
     g = planet.surface_gravity

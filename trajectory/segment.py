@@ -169,6 +169,37 @@ def run_prepared(prep: Prepared, y0, t0: float, t_end: float, thrust: float | No
                    yend, float(t))
 
 
+def end_state(prep: Prepared):
+    """A function ``fly(y0, t0, t_end, thrust) -> (event, yend)`` that flies ``prep`` (made
+    without history) as :func:`run_prepared` does, bit for bit, and returns only the
+    terminal event's name (None when none fired) and the final state.
+
+    For a search that flies one segment many times and reads only where it ended (the
+    descent's thrust iteration: ~10 flights a design): the kernel's buffers are made once,
+    not once a flight, and no :class:`Segment` is built. ``yend`` is the function's own
+    buffer, overwritten by the next call: read it before flying again.
+    """
+    if prep.history:
+        raise ValueError("end_state flies a segment prepared without history")
+    p = prep.p.copy()
+    names = [e.name for e in prep.events]
+    ev_y = np.empty((len(names), eom.NY + 1))
+    out = np.empty((2, eom.NOUT))
+    stats = np.empty(eom.NSTATS)
+    yend = np.empty(eom.NY)
+    tables, ev_arrays, dt = prep.tables, prep.ev_arrays, prep.dt
+    integrate = eom.integrate
+
+    def fly(y0, t0: float, t_end: float, thrust: float):
+        p[eom.P_THRUST] = thrust
+        ev_y.fill(np.nan)  # the kernel marks a fired event by its finite time
+        _, _, which, _ = integrate(np.asarray(y0, float), float(t0), float(t_end), dt, p,
+                                   *tables, *ev_arrays, ev_y, out, 1 << 60, stats, yend)
+        return (names[which] if which >= 0 else None), yend
+
+    return fly
+
+
 def run(planet, atmosphere, aero: AeroArrays, thrust: Thrust, bank_mach, bank_rad, heating,
         y0, t0: float, t_end: float, dt: float, events: list[Event], stride: int = 1,
         alt_floor: float = -1e5, history: bool = True) -> Segment:

@@ -160,3 +160,21 @@ def test_a_command_that_writes_a_table_imports_pandas(tmp_path, argv):
     assert "pandas" in loaded
     assert "trimesh" not in loaded
     assert any(p.suffix == ".csv" for p in tmp_path.rglob("*"))
+
+
+def test_the_console_collects_less_often_and_main_leaves_its_caller_alone():
+    """The console process raises the first-generation threshold (fewer cycle collections
+    over the ~120 000 objects the libraries make while they import); ``main(argv)`` called
+    from Python leaves the caller's garbage-collection settings as they were."""
+    snippet = ("import gc, sys\n"
+               "from aeroshell import cli\n"
+               "before = gc.get_threshold()\n"
+               "try:\n    cli.main(['--version'])\nexcept SystemExit:\n    pass\n"
+               "after_main = gc.get_threshold()\n"
+               "cli._collect_less()\n"
+               "print(before == after_main, before[1:] == gc.get_threshold()[1:],"
+               " gc.get_threshold()[0])\n")
+    out = subprocess.run([sys.executable, "-c", snippet], capture_output=True, text=True,
+                         cwd=ROOT, check=True).stdout.splitlines()[-1].split()
+    assert out == ["True", "True", str(cli.GC_THRESHOLD)]  # (the first line: --version)
+    assert cli.GC_THRESHOLD > 700  # CPython's default: the console collects less often

@@ -99,3 +99,33 @@ def test_case_caches_give_the_flight_of_empty_caches(case):
         assert _digest(fly.fly(f, history="columns", stride=5)) == cached[n]
     assert again == cached[case]
     assert cached[case] != cached[other]
+
+
+def test_descent_search_flight_is_run_prepared():
+    """The descent's search flights (:func:`segment.end_state`, buffers made once) end where
+    :func:`segment.run_prepared` ends, bit for bit, over thrusts that stop the vehicle and
+    thrusts too small to (no event: the time limit), flown in one interleaved order so that
+    a buffer left over from one flight would show in the next; a segment with a history is
+    refused (its buffers would be the caller's)."""
+    from aeroshell.trajectory import descent, eom, segment
+    from aeroshell.trajectory.planet import MARS
+
+    p = fs.load("msl")
+    cfg = p.flight
+    gt = dataclasses.replace(cfg.descent, dt=0.2)
+    ctx = descent._Ctx(cfg.planet, cfg.atmosphere, cfg.aero, cfg.heating, np.ones(1),
+                       np.zeros(1), 5, False)
+    prep = descent._prepare(ctx, gt, descent.SEARCH_DT, 0.0)
+    y0 = np.zeros(eom.NY)
+    y0[0], y0[3], y0[4], y0[6] = MARS.radius + 3000.0, 90.0, -0.6, 1500.0
+    fly_end = segment.end_state(prep)
+    events = set()
+    for thrust in RNG.permutation(np.linspace(0.0, 4.0e4, 17)):
+        slow = segment.run_prepared(prep, y0, 5.0, 5.0 + 120.0, float(thrust))
+        event, y_end = fly_end(y0, 5.0, 5.0 + 120.0, float(thrust))
+        assert event == slow.event
+        assert y_end.tobytes() == slow.y.tobytes()
+        events.add(event)
+    assert events == {"speed_zero", None}  # both endings were flown
+    with pytest.raises(ValueError, match="without history"):
+        segment.end_state(descent._prepare(ctx, gt, descent.SEARCH_DT, 0.0, history=True))
