@@ -19,13 +19,16 @@ import math
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from aeroshell.aero import flow
 from aeroshell.aero import heating as ht
 from aeroshell.aero import heating_kernels as hk
 from aeroshell.checks import validate
+
+if TYPE_CHECKING:  # pandas is imported by what builds or reads a frame, not by this module
+    import pandas as pd
 
 #: Columns of :attr:`HeatingDatabase.frame`.
 COLUMNS = ("density", "velocity", "alpha_deg", "q_stagnation", "q_peak", "q_radiative",
@@ -181,21 +184,10 @@ def default_grid(density_range=DENSITY_RANGE, velocity_range=VELOCITY_RANGE,
     return out[0], out[1]
 
 
-def build_database(mesh, alpha_deg, density=None, velocity=None, beta_deg: float = 0.0,
-                   options: ht.HeatingOptions | None = None, progress=None) -> HeatingDatabase:
-    """Heat flux of ``mesh`` over ``alpha_deg x density x velocity``.
-
-    Parameters
-    ----------
-    mesh : trimesh.Trimesh (body axes, m)
-    alpha_deg : angles of attack (deg), 1-D
-    density, velocity : grids (kg/m^3, m/s), each uniform in its logarithm; default
-        :func:`default_grid` (1e-7..1e-1 kg/m^3, 500..7500 m/s)
-    beta_deg : sideslip (deg)
-    options : :class:`aeroshell.aero.heating.HeatingOptions`
-    progress : optional callable ``progress(done, total)``
-    """
-    opt = ht.HeatingOptions() if options is None else options
+def _conditions(alpha_deg, density, velocity, beta_deg: float,
+                opt: ht.HeatingOptions) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The checked angles (deg), densities (kg/m^3) and speeds (m/s) of a database (the
+    default grid where a grid is None)."""
     a = validate.finite_array("alpha_deg", alpha_deg, "deg")
     for x in a:
         validate.in_range("alpha_deg", x, -180.0, 180.0, "deg")
@@ -213,30 +205,71 @@ def build_database(mesh, alpha_deg, density=None, velocity=None, beta_deg: float
                                           rtol=1e-6, atol=1e-12):
             raise ValueError(f"{name} grid must be uniform in its logarithm (trajectory "
                              "interpolation assumes it)")
+    return a, rho, vel
+
+
+def _cp_max(vel: np.ndarray, opt: ht.HeatingOptions) -> tuple[np.ndarray, np.ndarray]:
+    """Each speed's free-stream Mach number at the options' temperature and its Newtonian
+    ``Cp_max`` (Mach floored at 1)."""
+    mach_v = vel / math.sqrt(opt.gas.gamma * ht.GAS_CONSTANT * opt.temperature)
+    return mach_v, np.array([flow.cp_max(max(m, 1.0), opt.gamma) for m in mach_v])
+
+
+def _grid_at(mesh, alpha_deg: float, beta_deg: float, rho, vel, cpm,
+             opt: ht.HeatingOptions) -> tuple[np.ndarray, float]:
+    """Stagnation and peak heat flux (W/m^2) and the peak's face at every (density, speed)
+    of the grid (density outer, speed fastest) at one angle: ``(n, 3)``, and the nose radius
+    (m) used."""
+    mu0, t0, s_mu = ht.SUTHERLAND_CO2
+    geo = ht.flow_geometry(mesh, math.radians(alpha_deg), math.radians(beta_deg))
+    rn = opt.nose_radius if opt.nose_radius is not None else \
+        ht.effective_nose_radius(mesh, geo)
+    out = hk.grid_heating(geo.w, geo.x, geo.r, geo.order, geo.pred, rho, vel, cpm,
+                          opt.temperature, ht.GAS_CONSTANT, opt.gamma,
+                          opt.wall_temperature, opt.prandtl, rn, ht.K_SUTTON_GRAVES_MARS,
+                          mu0, t0, s_mu, ht.REGIMES.index(opt.regime),
+                          opt.re_theta_transition, opt.hot_wall,
+                          ht.edge_distance(mesh, geo, opt)).reshape(-1, 3)
+    return out, rn
+
+
+def _radiative(rr, vv, rn: float) -> np.ndarray:
+    """Tauber-Sutton radiative flux (W/m^2) at each condition."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ht.HeatingWarning)
+        return np.array([ht.tauber_sutton_mars(r_, v_, rn) for r_, v_ in zip(rr, vv,
+                                                                            strict=True)])
+
+
+def build_database(mesh, alpha_deg, density=None, velocity=None, beta_deg: float = 0.0,
+                   options: ht.HeatingOptions | None = None, progress=None) -> HeatingDatabase:
+    """Heat flux of ``mesh`` over ``alpha_deg x density x velocity``.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh (body axes, m)
+    alpha_deg : angles of attack (deg), 1-D
+    density, velocity : grids (kg/m^3, m/s), each uniform in its logarithm; default
+        :func:`default_grid` (1e-7..1e-1 kg/m^3, 500..7500 m/s)
+    beta_deg : sideslip (deg)
+    options : :class:`aeroshell.aero.heating.HeatingOptions`
+    progress : optional callable ``progress(done, total)``
+    """
+    import pandas as pd
+
+    opt = ht.HeatingOptions() if options is None else options
+    a, rho, vel = _conditions(alpha_deg, density, velocity, beta_deg, opt)
     rr, vv = np.meshgrid(rho, vel, indexing="ij")
     rr, vv = rr.ravel(), vv.ravel()
-    mach_v = vel / math.sqrt(opt.gas.gamma * ht.GAS_CONSTANT * opt.temperature)
-    cpm = np.array([flow.cp_max(max(m, 1.0), opt.gamma) for m in mach_v])
+    mach_v, cpm = _cp_max(vel, opt)
     mach = np.repeat(mach_v[None, :], rho.size, axis=0).ravel()
-    mu0, t0, s_mu = ht.SUTHERLAND_CO2
     centroids = np.asarray(mesh.triangles_center)
     frames = []
     rn_used = None
     for k, al in enumerate(a):
-        geo = ht.flow_geometry(mesh, math.radians(al), math.radians(beta_deg))
-        rn = opt.nose_radius if opt.nose_radius is not None else \
-            ht.effective_nose_radius(mesh, geo)
+        out, rn = _grid_at(mesh, al, beta_deg, rho, vel, cpm, opt)
         rn_used = rn
-        out = hk.grid_heating(geo.w, geo.x, geo.r, geo.order, geo.pred, rho, vel, cpm,
-                              opt.temperature, ht.GAS_CONSTANT, opt.gamma,
-                              opt.wall_temperature, opt.prandtl, rn, ht.K_SUTTON_GRAVES_MARS,
-                              mu0, t0, s_mu, ht.REGIMES.index(opt.regime),
-                              opt.re_theta_transition, opt.hot_wall,
-                              ht.edge_distance(mesh, geo, opt)).reshape(-1, 3)
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", ht.HeatingWarning)
-            qrad = np.array([ht.tauber_sutton_mars(r_, v_, rn) for r_, v_ in zip(rr, vv,
-                                                                                strict=True)])
+        qrad = _radiative(rr, vv, rn)
         face = out[:, 2].astype(np.int64)
         valid = (rr >= ht.RHO_CONTINUUM) & (vv >= ht.V_MIN_VALID) & (mach >= flow.MACH_WARN)
         frames.append(pd.DataFrame({
@@ -256,6 +289,35 @@ def build_database(mesh, alpha_deg, density=None, velocity=None, beta_deg: float
             "interpolation": "bilinear in (ln rho, ln V) of ln q",
             "software": f"aeroshell {_version()}"}
     return HeatingDatabase(pd.concat(frames, ignore_index=True), meta)
+
+
+def flight_grid_of_mesh(mesh, alpha_deg: float, quantity: str = "peak",
+                        options: ht.HeatingOptions | None = None, density=None, velocity=None
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``build_database(mesh, [alpha_deg], ...).flight_grid(alpha_deg, quantity)``, bit for
+    bit, without the database: no pandas frame (nor pandas' import, 0.2-0.5 s of a command
+    that flies the ``"mesh"`` heating model) and the radiative flux computed only for a
+    quantity that has it. ``(ln_rho, ln_v, ln_q)`` as :meth:`HeatingDatabase.flight_grid`
+    returns them (ln kg/m^3, ln m/s, ln W/m^2)."""
+    validate.choice("quantity", quantity, QUANTITIES)
+    opt = ht.HeatingOptions() if options is None else options
+    a, rho, vel = _conditions([alpha_deg], density, velocity, 0.0, opt)
+    rr, vv = np.meshgrid(rho, vel, indexing="ij")
+    rr, vv = rr.ravel(), vv.ravel()
+    _, cpm = _cp_max(vel, opt)
+    out, rn = _grid_at(mesh, a[0], 0.0, rho, vel, cpm, opt)
+    if "radiative" in quantity:
+        qrad = _radiative(rr, vv, rn)
+        q = {"radiative": qrad, "peak+radiative": out[:, 1] + qrad,
+             "stagnation+radiative": out[:, 0] + qrad}[quantity]
+    else:
+        q = out[:, 1] if quantity == "peak" else out[:, 0]
+    # the database's arithmetic: its rows (density outer, speed fastest: the frame's order
+    # after its sort), the floored logarithm of a contiguous copy, the grid as its uniques
+    ln_q = np.log(np.maximum(np.ascontiguousarray(q, dtype=float), Q_FLOOR))
+    return (np.ascontiguousarray(np.log(np.unique(rr))),
+            np.ascontiguousarray(np.log(np.unique(vv))),
+            np.ascontiguousarray(ln_q.reshape(rho.size, vel.size)))
 
 
 def _version() -> str:

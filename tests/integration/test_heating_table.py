@@ -105,3 +105,32 @@ def test_bad_grids_are_refused(cone):
         htab.build_database(cone, [ALPHA], density=[1e-4, 2e-4, 1e-3], velocity=[4e3, 5e3])
     with pytest.raises(ValueError, match="density"):
         htab.build_database(cone, [ALPHA], density=[-1e-4, 1e-3], velocity=[4e3, 5e3])
+
+
+@pytest.mark.parametrize("regime", ["laminar", "turbulent"])
+def test_the_mesh_models_grid_is_the_databases_flight_grid(cone, regime):
+    """The ``"mesh"`` heating model's grid, made without the database
+    (:func:`htab.flight_grid_of_mesh`: no pandas frame), is the database's
+    :meth:`~htab.HeatingDatabase.flight_grid` bit for bit for every quantity (the radiative
+    ones above 6 km/s differ from the convective ones, so each is its own sum), at an angle
+    and sideslip-free, with the module importing no pandas of its own."""
+    import subprocess
+    import sys
+
+    opt = ht.HeatingOptions(regime=regime)
+    rho, vel = htab.default_grid(d_ln_rho=1.0, d_ln_v=0.2)
+    db = htab.build_database(cone, [-11.0], rho, vel, options=opt)
+    for quantity in htab.QUANTITIES:
+        want = db.flight_grid(-11.0, quantity)
+        got = htab.flight_grid_of_mesh(cone, -11.0, quantity, options=opt, density=rho,
+                                       velocity=vel)
+        for w, g in zip(want, got, strict=True):
+            assert g.flags.c_contiguous and w.shape == g.shape
+            assert g.tobytes() == w.tobytes(), quantity
+    assert not np.array_equal(db.flight_grid(-11.0, "peak")[2],
+                              db.flight_grid(-11.0, "peak+radiative")[2])
+    with pytest.raises(ValueError, match="quantity"):
+        htab.flight_grid_of_mesh(cone, -11.0, "total", options=opt)
+    code = "import sys, aeroshell.aero.heating_table; print('pandas' in sys.modules)"
+    assert subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True).stdout.strip() == "False"

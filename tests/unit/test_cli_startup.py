@@ -118,6 +118,14 @@ def _modules_after(argv, cwd=ROOT):
     return set(loaded)
 
 
+def test_the_mesh_heating_model_flies_without_pandas():
+    """``fly human`` builds its vehicle's mesh for the ``"mesh"`` heating model (trimesh: it
+    needs it) and its heating grid without the heating database's pandas frame."""
+    loaded = _modules_after(["fly", "human"])
+    assert "trimesh" in loaded and "aeroshell.aero.heating_kernels" in loaded  # it built it
+    assert "pandas" not in loaded
+
+
 @pytest.mark.parametrize("argv", [["fly", "pathfinder"], ["fly", "msl"],
                                   ["size", "msl", "--population", "4", "--generations", "1"]])
 def test_flying_and_sizing_import_no_mesh_library(argv):
