@@ -124,13 +124,16 @@ def _prepare_new(ctx, gt, dt, h_target, history):
                            alt_floor=h_target - 20e3, history=history)
 
 
+def _miss(event, y_end, radius, h_target):
+    """How far above the target altitude (m) a burn stopped the vehicle; one that never
+    stopped it (too little thrust) gives the altitude it reached, at least 20 km below."""
+    miss = y_end[0] - radius - h_target
+    return miss if event == "speed_zero" else min(miss, -20e3)
+
+
 def _fly(prep, y0, t0, thrust, h_target, t_max, radius):
     seg = segment.run_prepared(prep, y0, t0, t0 + t_max, thrust)
-    if seg.event == "speed_zero":
-        miss = seg.y[0] - radius - h_target
-    else:  # never stopped (too little thrust): the altitude it reached, far below
-        miss = min(seg.y[0] - radius - h_target, -20e3)
-    return seg, miss
+    return seg, _miss(seg.event, seg.y, radius, h_target)
 
 
 @dataclass(frozen=True)
@@ -172,9 +175,7 @@ def solve(planet, atmosphere, aero, heating, y0, t0: float, entry_mass: float,
     fly_search = segment.end_state(search)
 
     def fly_s(thrust):  # the miss (m) of _fly, without a Segment per flight
-        event, y_end = fly_search(y0, t0, t0 + t_max, thrust)
-        miss = y_end[0] - R - h_target
-        return miss if event == "speed_zero" else min(miss, -20e3)
+        return _miss(*fly_search(y0, t0, t0 + t_max, thrust), R, h_target)
 
     m0 = float(y0[6])
     g = planet.surface_gravity
