@@ -38,6 +38,13 @@ SHAPES = {"SphereCone": shapes.SphereCone, "pathfinder_like": shapes.pathfinder_
 
 def names() -> list[str]:
     """Built-in cases that have a ``[flight]`` table."""
+    return list(_names())
+
+
+@functools.lru_cache(maxsize=1)
+def _names() -> tuple[str, ...]:
+    """:func:`names`, read once per process: the built-in cases are package data, and a case
+    loaded by name looked them all up (every file parsed, twice for ``aeroshell size``)."""
     out = []
     for p in sorted(CASES_DIR.glob("*.toml")):
         try:
@@ -45,7 +52,7 @@ def names() -> list[str]:
                 out.append(p.stem)
         except (tomllib.TOMLDecodeError, RecursionError):
             continue
-    return out
+    return tuple(out)
 
 
 def load(name_or_path) -> FlightConfig:
