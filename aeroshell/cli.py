@@ -96,7 +96,7 @@ def _collect_less() -> None:
     """Collect reference cycles less often in the console process: numpy, numba, scipy and
     pymoo make some 120 000 long-lived objects while they import, and at CPython's default
     threshold a command ran ~290 collections, two of them full, 0.10-0.20 s of ``size msl``
-    (measured with ``gc.callbacks``; 9 collections and 0.05 s at this threshold). Garbage
+    (measured with ``gc.callbacks``; 10 collections and 0.05-0.09 s at this threshold). Garbage
     cycles are still collected, in larger batches; only the console's own process is
     changed (``main(argv)`` called from Python leaves its caller's settings alone)."""
     import gc
