@@ -48,6 +48,23 @@ _KEY = b"aeroshell-heating"
 _FORMAT = 1
 
 
+def _flux(quantity: str, stagnation, peak, radiative):
+    """The heat flux (W/m^2) one of :data:`QUANTITIES` names, from its parts (arrays or frame
+    columns; ``radiative`` may be None for a quantity without it)."""
+    if quantity == "peak":
+        return peak
+    if quantity == "stagnation":
+        return stagnation
+    if quantity == "radiative":
+        return radiative
+    return (peak if quantity == "peak+radiative" else stagnation) + radiative
+
+
+def _ln_q(q: np.ndarray) -> np.ndarray:
+    """``ln q`` of heat fluxes (W/m^2), floored at :data:`Q_FLOOR` first."""
+    return np.log(np.maximum(q, Q_FLOOR))
+
+
 @dataclass
 class HeatingDatabase:
     """Heat flux of one vehicle over a grid of conditions.
@@ -106,10 +123,8 @@ class HeatingDatabase:
                              f"got {a:g}")
 
         def col(f):
-            q = {"peak": f["q_peak"], "stagnation": f["q_stagnation"],
-                 "radiative": f["q_radiative"], "peak+radiative": f["q_peak"] + f["q_radiative"],
-                 "stagnation+radiative": f["q_stagnation"] + f["q_radiative"]}[quantity]
-            return np.log(np.maximum(q.to_numpy(dtype=float), Q_FLOOR))
+            q = _flux(quantity, f["q_stagnation"], f["q_peak"], f["q_radiative"])
+            return _ln_q(q.to_numpy(dtype=float))
 
         j = int(np.clip(np.searchsorted(al, a), 1, max(al.size - 1, 1)))
         if al.size == 1 or abs(a - al[j - 1]) < 1e-9:
@@ -306,15 +321,11 @@ def flight_grid_of_mesh(mesh, alpha_deg: float, quantity: str = "peak",
     rr, vv = rr.ravel(), vv.ravel()
     _, cpm = _cp_max(vel, opt)
     out, rn = _grid_at(mesh, a[0], 0.0, rho, vel, cpm, opt)
-    if "radiative" in quantity:
-        qrad = _radiative(rr, vv, rn)
-        q = {"radiative": qrad, "peak+radiative": out[:, 1] + qrad,
-             "stagnation+radiative": out[:, 0] + qrad}[quantity]
-    else:
-        q = out[:, 1] if quantity == "peak" else out[:, 0]
+    qrad = _radiative(rr, vv, rn) if "radiative" in quantity else None
+    q = _flux(quantity, out[:, 0], out[:, 1], qrad)
     # the database's arithmetic: its rows (density outer, speed fastest: the frame's order
     # after its sort), the floored logarithm of a contiguous copy, the grid as its uniques
-    ln_q = np.log(np.maximum(np.ascontiguousarray(q, dtype=float), Q_FLOOR))
+    ln_q = _ln_q(np.ascontiguousarray(q, dtype=float))
     return (np.ascontiguousarray(np.log(np.unique(rr))),
             np.ascontiguousarray(np.log(np.unique(vv))),
             np.ascontiguousarray(ln_q.reshape(rho.size, vel.size)))

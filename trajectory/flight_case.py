@@ -281,12 +281,11 @@ def _mesh_heating(shape, max_edge: float, alpha: float, opt, quantity: str):
     from aeroshell.aero import heating_table
 
     mesh = shapes.build(shape, max_edge=max_edge)
-    # the database's flight grid without the database (no pandas): bit for bit
-    # heating.from_database(build_database(mesh, [alpha], options=opt), alpha, quantity)
-    a = validate.in_range("alpha_deg", alpha, -180.0, 180.0, "deg")
-    ln_rho, ln_v, ln_q = heating_table.flight_grid_of_mesh(mesh, a, quantity, options=opt)
+    # the database's flight grid without the database (no pandas; alpha checked there): bit
+    # for bit heating.from_database(build_database(mesh, [alpha], options=opt), alpha, quantity)
+    ln_rho, ln_v, ln_q = heating_table.flight_grid_of_mesh(mesh, alpha, quantity, options=opt)
     return heating.HeatingGrid(ln_rho, ln_v, ln_q,
-                               f"HeatingDatabase(alpha={a:g} deg, {quantity})")
+                               f"HeatingDatabase(alpha={float(alpha):g} deg, {quantity})")
 
 
 def _atmosphere(spec, base: Path, site: datum.Datum | None = None):
