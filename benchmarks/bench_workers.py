@@ -2,8 +2,8 @@
 (issue 20: "--workers 2 >= 1.8 x serial on size msl and on the 16-case GA study; Dask
 LocalCluster efficiency >= 0.85 on 2 workers for that study").
 
-    python benchmarks/bench_workers.py [--repeats 3] [--cases 16] [--population 16]
-                                       [--generations 8] [--no-dask]
+    python benchmarks/bench_workers.py [--repeats 3] [--study-repeats 2] [--cases 16]
+                                       [--population 16] [--generations 8] [--no-dask]
 
 In one process, with the CPU named (:mod:`machine`):
 
@@ -19,7 +19,13 @@ In one process, with the CPU named (:mod:`machine`):
 * **the study**: ``--cases`` GA cases (the ``size`` evaluator, the blunt body from orbit with
   retropropulsion at entry masses 20, 30, ... t, each a GA of ``--population`` x
   ``--generations``), serial, on the warm loky pool and on the warm Dask cluster, each into a
-  fresh folder; wall, speed-up, efficiency; the payloads must be the same.
+  fresh folder; the payloads must be the same. Each run's start-up is apart: the workers'
+  warm-up by the study runner (:func:`aeroshell.studies.run.warm_worker`: the study's shared
+  vehicle built in each worker), and for the serial run (a fresh process of its own, as each
+  worker is) the same warm-up in that process;
+  ``--study-repeats`` runs of each in turn: the cases' best and median wall, speed-up and
+  efficiency, then the whole first run's with its start-up (later runs find the pool warm:
+  it is warmed once per study, :meth:`aeroshell.sizing.executors.JoblibExecutor.warm`).
 
 The two cores are the machine's only ones: anything else running on it lowers the two-worker
 figures (the load average is printed).
@@ -59,16 +65,41 @@ def _study(n: int, population: int, generations: int):
 
 
 def _run_study(study, executor, folder: Path):
+    """(wall s, start-up s, the cases' own seconds summed, payloads) of one run of ``study``
+    into ``folder``. A serial run's start-up is the same warm-up built in this process first
+    (the study's shared vehicles, :func:`aeroshell.studies.run.warm_worker`), so that serial
+    and workers do the same work."""
     from aeroshell.studies import run as srun
     from aeroshell.studies.store import Store
+    from aeroshell.studies.study import expand
 
     t = time.perf_counter()
-    srun.run(study, folder, executor, progress=False)
+    if executor.workers == 1:
+        srun.warm_worker((study.evaluate, srun.shared_work(
+            study.evaluate, [c.settings for c in expand(study)])))
+        startup = time.perf_counter() - t
+        srun.run(study, folder, executor, progress=False)
+    else:
+        startup = srun.run(study, folder, executor, progress=False).startup_seconds
     wall = time.perf_counter() - t
     with Store(folder, study.as_dict()) as store:
         rows = store.rows()
-    return wall, tuple(sorted((r["case_id"], (r["result"] or {}).get("payload"))
-                              for r in rows))
+    busy = sum(float(r["seconds"]) for r in rows)  # the cases' own seconds, in the workers
+    return wall, startup, busy, tuple(sorted((r["case_id"], (r["result"] or {}).get("payload"))
+                                             for r in rows))
+
+
+def _serial_child(a, folder: Path):
+    """:func:`_run_study` serial in a fresh Python process (this file with ``--serial-study``)."""
+    import json
+    import subprocess
+
+    out = subprocess.run([sys.executable, __file__, "--serial-study", str(folder),
+                          "--cases", str(a.cases), "--population", str(a.population),
+                          "--generations", str(a.generations)], capture_output=True,
+                         text=True, check=True).stdout
+    w, st, busy, payloads = json.loads(out.strip().splitlines()[-1])
+    return w, st, busy, tuple(tuple(p) for p in payloads)
 
 
 def _line(name, walls, base):
@@ -83,9 +114,18 @@ def main(argv=None) -> int:
     ap.add_argument("--cases", type=int, default=16)
     ap.add_argument("--population", type=int, default=16)
     ap.add_argument("--generations", type=int, default=8)
+    ap.add_argument("--study-repeats", type=int, default=2)
     ap.add_argument("--no-dask", action="store_true")
+    ap.add_argument("--serial-study", metavar="FOLDER", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     from aeroshell.sizing import executors as ex
+
+    if a.serial_study:  # the child of _serial_child
+        import json
+
+        study = _study(a.cases, a.population, a.generations)
+        print(json.dumps(_run_study(study, ex.SerialExecutor(), Path(a.serial_study))))
+        return 0
 
     print(machine.describe())
     _size_msl(1)  # this process warm: imports, kernels
@@ -93,15 +133,7 @@ def main(argv=None) -> int:
     from aeroshell.sizing.flight_sizing import warm_up
 
     t_pool = pool.warm(warm_up)
-    dask = None
-    if not a.no_dask:
-        from aeroshell.studies.executors import DaskExecutor
-
-        tmp_dask = tempfile.mkdtemp(prefix="bench-workers-dask-")
-        dask = DaskExecutor(2, local_directory=tmp_dask)
-        t_dask = dask.warm(warm_up)
-    print(f"start-up, wall: loky pool of 2 started and warmed {t_pool:.2f} s"
-          + ("" if dask is None else f"; Dask LocalCluster of 2 started and warmed {t_dask:.2f} s"))
+    print(f"start-up, wall: loky pool of 2 started and warmed {t_pool:.2f} s")
 
     walls = {"serial": [], "loky pool, 2 workers": []}
     same = True
@@ -117,21 +149,51 @@ def main(argv=None) -> int:
     for name, ws in walls.items():
         print(_line(name, ws, base))
 
+    # the cluster started only now: its scheduler's thread in this process would otherwise
+    # share the GIL with the serial GA and the loky pool's parent above
+    dask = None
+    if not a.no_dask:
+        from aeroshell.studies.executors import DaskExecutor
+
+        tmp_dask = tempfile.mkdtemp(prefix="bench-workers-dask-")
+        dask = DaskExecutor(2, local_directory=tmp_dask)
+        print(f"\nstart-up, wall: Dask LocalCluster of 2 started and warmed "
+              f"{dask.warm(warm_up):.2f} s")
     study = _study(a.cases, a.population, a.generations)
-    runs = {"serial": ex.SerialExecutor(), "loky pool, 2 workers": pool}
+    # the serial runs in a fresh process of their own, as each worker is one (this process
+    # holds the Dask scheduler and the results of the runs above)
+    runs = {"serial": "child", "loky pool, 2 workers": pool}
     if dask is not None:
         runs["Dask LocalCluster, 2"] = dask
-    res = {}
+    res = {name: [] for name in runs}
     with tempfile.TemporaryDirectory(prefix="bench-workers-") as tmp:
-        for k, (name, executor) in enumerate(runs.items()):
-            res[name] = _run_study(study, executor, Path(tmp) / f"run{k}")
+        for r in range(a.study_repeats):  # the executors in turn, each into a fresh folder
+            for k, (name, executor) in enumerate(runs.items()):
+                folder = Path(tmp) / f"run{r}-{k}"
+                res[name].append(_serial_child(a, folder) if executor == "child"
+                                 else _run_study(study, executor, folder))
+    payloads = {run[-1] for runs_ in res.values() for run in runs_}
     print(f"\nstudy: {a.cases} GA cases ({a.population} x {a.generations}, retropropulsion, "
-          f"20-{20 + 10 * (a.cases - 1)} t), one run each, warm workers; same payloads: "
-          f"{len({p for _, p in res.values()}) == 1}")
-    print(f"{'executor':<24s} {'wall s':>8s} {'':>8s} {'speed-up':>9s} {'efficiency':>11s}")
-    base = res["serial"][0]
-    for name, (w, _) in res.items():
-        print(_line(name, [w], base))
+          f"20-{20 + 10 * (a.cases - 1)} t), {a.study_repeats} runs each in turn, warm "
+          f"workers; same payloads: {len(payloads) == 1}")
+    print("the cases (start-up apart: the workers', or the serial process's, warmed with "
+          "the study's shared vehicles); busy: the cases' own seconds summed, busy/wall: how "
+          "full the workers were kept")
+    print(f"{'executor':<24s} {'best s':>8s} {'median':>8s} {'speed-up':>9s} {'efficiency':>11s}"
+          f" {'busy s':>8s} {'busy/wall':>10s}")
+    base = min(w - st for w, st, _, _ in res["serial"])
+    for name, runs_ in res.items():
+        w, st, busy, _ = min(runs_, key=lambda x: x[0] - x[1])
+        print(_line(name, [x[0] - x[1] for x in runs_], base) + f" {busy:8.2f} "
+              f"{busy / (w - st) / (1 if name == 'serial' else 2):10.2f}")
+    print("the whole first run (start-up included: later runs find the workers warm)")
+    print(f"{'executor':<24s} {'wall s':>8s} {'start-up':>8s} {'speed-up':>9s} "
+          f"{'efficiency':>11s}")
+    base = res["serial"][0][0]
+    for name, runs_ in res.items():
+        w, st, _, _ = runs_[0]
+        eff = "-" if name == "serial" else f"{base / w / 2:.2f}"
+        print(f"{name:<24s} {w:8.2f} {st:8.2f} {base / w:9.2f} {eff:>11s}")
     if dask is not None:
         dask.close()
     ex.shutdown()

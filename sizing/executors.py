@@ -264,30 +264,39 @@ class JoblibExecutor:
             for f in futures:
                 f.cancel()
 
-    def warm(self, fn: Callable | None = None, item: Any = None) -> float:
+    def warm(self, fn: Callable | None = None, item: Any = None, key: Any = None) -> float:
         """Start the pool and warm every worker before any work with ``fn(item)`` (the work's
         own first item, or :func:`aeroshell.sizing.flight_sizing.warm_up`: its imports and
         kernels; without ``fn`` the workers are only started). Returns the seconds it took: a
-        run's start-up, to report apart from its work."""
+        run's start-up, to report apart from its work.
+
+        A pool is warmed once per ``key`` (hashable): a second warm with a key the pool has
+        had is free (its workers are the same processes), one with a new key (a study's own
+        vehicles, :func:`aeroshell.studies.run.warm_worker`) runs ``fn`` again."""
         import time
 
         t = time.perf_counter()
         pool = pool_for(self.workers)
         parent = os.getpid()
-        if _WARMED.get(parent) is pool:  # warmed already: its workers are the same processes
+        warmed = _WARMED.get(parent)
+        if warmed is None or warmed[0] is not pool:
+            warmed = (pool, set())
+        elif key in warmed[1]:  # warmed already: its workers are the same processes
             return time.perf_counter() - t
         # two tasks a worker, each held 0.2 s: the workers start together, so each gets one
         tasks = [pool.submit(_warm_task, (fn, item, parent)) for _ in range(2 * self.workers)]
         for f in tasks:
             f.result()
-        _WARMED[parent] = pool
+        warmed[1].add(key)
+        _WARMED[parent] = warmed
         return time.perf_counter() - t
 
     def close(self) -> None:
         pass
 
 
-#: The pool each process last warmed (pid -> pool): a second warm of the same pool is free.
+#: The pool each process last warmed and the keys it was warmed with (pid -> (pool, keys)): a
+#: second warm of the same pool with one of its keys is free.
 _WARMED: dict = {}
 
 

@@ -74,7 +74,7 @@ def _nominal_design(settings_json: str, seed: int) -> tuple:
     from aeroshell.studies import sizing_cases
 
     problem = sizing_cases.problem(json.loads(settings_json))
-    res = fs.size_case(problem, sizing_cases.ga_options(problem, seed))
+    res = fs.size_case(problem, sizing_cases.ga_options(problem, seed), frame=False)
     return tuple(res.optimum.x[v.name] for v in problem.variables)
 
 

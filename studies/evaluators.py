@@ -204,7 +204,8 @@ def size(case) -> dict:
     fpa0 = nominal.optimum.x["entry.fpa_deg"]
     fixed = sizing_cases.problem({**s, "fpa_deg": fpa0 + offset})
     start = [nominal.optimum.x[v.name] for v in fixed.variables]
-    res = fs.size_case(fixed, sizing_cases.ga_options(fixed, case.seed, initial=(tuple(start),)))
+    res = fs.size_case(fixed, sizing_cases.ga_options(fixed, case.seed, initial=(tuple(start),)),
+                      frame=False)
     out = summarise(res)
     out.update(nominal_payload=float(nominal.ledger.payload), nominal_fpa_deg=float(fpa0),
                fpa_deg=float(fpa0 + offset),
@@ -271,7 +272,8 @@ def _best_of_restarts(problem, seed: int, restarts) -> dict:
     n = validate.integer("restarts", restarts, 1, 20)
     seeds = [seed] + [int(c.generate_state(1)[0])
                       for c in np.random.SeedSequence(seed).spawn(n - 1)]
-    runs = [fs.size_case(problem, sizing_cases.ga_options(problem, k)) for k in seeds]
+    runs = [fs.size_case(problem, sizing_cases.ga_options(problem, k), frame=False)
+            for k in seeds]
 
     def rank(res):
         ok = bool(res.feasible and res.ledger.payload > 0)
@@ -299,7 +301,8 @@ def _from_nominal(s: dict) -> dict:
     start = tuple(nominal.optimum.x[v.name] for v in problem.variables)
     perturbed = (s.get("perturb", "nominal") != "nominal"
                  or any(k in s for k in _PERTURBATIONS if k not in ("perturb", "perturb_factor")))
-    res = (fs.size_case(problem, sizing_cases.ga_options(problem, seed, initial=(start,)))
+    res = (fs.size_case(problem, sizing_cases.ga_options(problem, seed, initial=(start,)),
+                       frame=False)
            if perturbed
            else nominal)
     out = summarise(res)
@@ -315,7 +318,8 @@ def _nominal_optimum(key: str):
 
     s = json.loads(key)
     problem = sizing_cases.problem(s)
-    return fs.size_case(problem, sizing_cases.ga_options(problem, int(s.get("nominal_seed", 1))))
+    return fs.size_case(problem, sizing_cases.ga_options(problem, int(s.get("nominal_seed", 1))),
+                        frame=False)
 
 
 def dispersion(case) -> dict:
@@ -337,6 +341,29 @@ def landing(case) -> dict:
 #: Built-in evaluators by name.
 EVALUATORS: dict[str, Callable] = {"packaging": packaging, "size": size,
                                    "dispersion": dispersion, "landing": landing}
+
+
+def _prepare_size(vehicles: list[dict]) -> int:
+    """A size study's warm-up in a worker: its shared vehicles built
+    (:func:`aeroshell.studies.sizing_cases.prepare`), then a case's path run once on the first
+    of them (a 4 x 1 GA: the optimiser imported, the optimum flown and summarised), so that no
+    case pays for either. Returns how many vehicles were built."""
+    import dataclasses
+
+    from aeroshell.sizing import flight_sizing as fs
+
+    built = sizing_cases.prepare(vehicles)
+    if built:
+        p = dataclasses.replace(built[0], ga={"population": 4, "generations": 1})
+        summarise(fs.size_case(p, sizing_cases.ga_options(p, 0), frame=False))
+    return len(built)
+
+
+#: What the workers of a study build before its first case, by built-in evaluator: the
+#: work a study's cases share, from their settings (in the parent), and the function that
+#: builds it in a worker (:func:`aeroshell.studies.run.warm_worker`).
+PREPARE: dict[str, tuple[Callable, Callable]] = {
+    "size": (sizing_cases.shared_vehicles, _prepare_size)}
 
 
 def resolve(name: str) -> Callable:

@@ -13,7 +13,18 @@ below may not import: a dask.distributed cluster, either
 
 Dask does not limit numba's threads, so a LocalCluster starts its workers with
 ``distributed.nanny.pre-spawn-environ.NUMBA_NUM_THREADS = 1``; on a cluster of your own set
-that option (or ``NUMBA_NUM_THREADS=1``) in the workers' configuration. Each item also runs
+that option (or ``NUMBA_NUM_THREADS=1``) in the workers' configuration. Two more of Dask's
+defaults cost a study's cases time, and a LocalCluster turns them off (:data:`LOCAL_CONFIG`;
+on a cluster of your own, the same options):
+
+- ``MALLOC_TRIM_THRESHOLD_=65536`` in the workers' environment (memory handed back to the
+  system at once) also fixes glibc's threshold for allocating by ``mmap`` at 128 kB, so every
+  larger temporary array of a flight (the crew limit's levels x segments, the history columns)
+  is mapped and faulted in afresh: the crew limit's kernel took 4 x as long in a Dask worker
+  as in a loky one, and a size case ~40 % longer. Unset, glibc keeps its own adaptive
+  thresholds, as in any other process.
+- the workers' statistical profiler (``distributed.worker.profile``, a stack sample every
+  10 ms, for a dashboard the local cluster does not start). Each item also runs
 through :func:`aeroshell.sizing.executors._single_threaded`, which pins numba to one thread in the
 worker. Importing this module starts nothing and does not import dask.
 
@@ -30,8 +41,10 @@ from typing import Any
 from aeroshell.checks import validate
 from aeroshell.sizing import executors as _sx
 
-#: The Dask configuration every LocalCluster is started with.
-LOCAL_CONFIG = {"distributed.nanny.pre-spawn-environ.NUMBA_NUM_THREADS": 1}
+#: The Dask configuration every LocalCluster is started with (the module doc says why).
+LOCAL_CONFIG = {"distributed.nanny.pre-spawn-environ.NUMBA_NUM_THREADS": 1,
+                "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+                "distributed.worker.profile.enabled": False}
 
 
 class _UnretrievedTaskAsOneLine:
@@ -184,12 +197,13 @@ class DaskExecutor:
         finally:
             client.cancel([f for f in futures if not f.done()])
 
-    def warm(self, fn: Callable | None = None, item: Any = None) -> float:
+    def warm(self, fn: Callable | None = None, item: Any = None, key: Any = None) -> float:
         """Connect (start the local cluster) and warm every worker before any work with
         ``fn(item)`` (the work's own first item, or
         :func:`aeroshell.sizing.flight_sizing.warm_up`; without ``fn`` the workers are only
         started). Returns the seconds it took (a run's start-up, to report apart from its
-        work)."""
+        work). ``key`` is accepted as the joblib executor's; every call runs ``fn`` on every
+        worker (a worker that joined since was never warmed)."""
         import time
 
         t = time.perf_counter()

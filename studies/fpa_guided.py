@@ -95,7 +95,7 @@ def fly_sized(problem, flight):
     problem's mass models and constraints: a ``SizeResult``."""
     from aeroshell.sizing import flight_sizing as fs
 
-    return fs.size_case(dataclasses.replace(problem, flight=flight, variables=()))
+    return fs.size_case(dataclasses.replace(problem, flight=flight, variables=()), frame=False)
 
 
 def _key(constraint_name: str) -> str:

@@ -35,6 +35,28 @@ class RunSummary:
                 "startup_seconds": self.startup_seconds}
 
 
+def shared_work(name: str, settings: list[dict]) -> list:
+    """What the cases of evaluator ``name`` with these ``settings`` share, for
+    :func:`warm_worker` to build in each worker (:data:`aeroshell.studies.evaluators.PREPARE`;
+    nothing for an evaluator of your own)."""
+    prep = evaluators.PREPARE.get(name)
+    return [] if prep is None else prep[0](settings)
+
+
+def warm_worker(job: tuple[str, list]) -> int:
+    """In a worker, before a study's first case: the flying modules imported and their kernels
+    loaded (:func:`aeroshell.sizing.flight_sizing.warm_up`), then the study's shared work
+    (:func:`shared_work`) built into the worker's caches, so that no case pays for it.
+    Returns the worker's pid."""
+    from aeroshell.sizing.flight_sizing import warm_up
+
+    name, shared = job
+    pid = warm_up()
+    if shared:
+        evaluators.PREPARE[name][1](shared)
+    return pid
+
+
 def evaluate_case(job: tuple[str, Case]) -> dict:
     """Evaluate one case in a worker; never raises (the error becomes the outcome).
 
@@ -125,9 +147,11 @@ def run(study: Study, folder, executor=None, retry_failed: bool = False,
         startup = 0.0
         try:
             if pending and executor.workers > 1 and hasattr(executor, "warm"):
-                from aeroshell.sizing.flight_sizing import warm_up
-
-                startup = executor.warm(warm_up)  # the workers' start-up, apart from the cases
+                # the workers' start-up, apart from the cases: imports, kernels, and what the
+                # cases share (the vehicles of a size study), built once in each worker
+                shared = shared_work(study.evaluate, [c.settings for c in pending])
+                startup = executor.warm(warm_worker, (study.evaluate, shared),
+                                        key=(study.evaluate, repr(shared)))
             jobs = [(study.evaluate, c) for c in pending]
             for i, out in executor.map(evaluate_case, jobs, catch=True):
                 case = pending[i]

@@ -71,7 +71,6 @@ def case_path(name: str) -> str:
 
 
 @functools.lru_cache(maxsize=16)
-@functools.lru_cache(maxsize=16)
 def _base(case: str):
     """The case's SizingProblem, read once per process (a mesh heating model solves the
     vehicle's aerothermal database when the case is read)."""
@@ -281,3 +280,48 @@ def problem(settings: dict):
     return dataclasses.replace(base, name=name, flight=flight, sizing=cfg,
                                variables=variables, ga=ga,
                                k_label=f"{base.k_label}" + (f" x scale {sc:g}" if sc != 1 else ""))
+
+
+#: The settings that decide what a process builds once per vehicle and keeps: the case read
+#: (with a ``"mesh"`` heating model, its mesh and heating grid), an IAD's panel table and
+#: element properties, a scaled vehicle's heating (:func:`shared_vehicles`).
+VEHICLE_KEYS = ("case", "vehicle", "decelerator", "scale")
+
+
+def shared_vehicles(settings: list[dict]) -> list[dict]:
+    """The vehicles that two or more of ``settings`` fly: each one's :data:`VEHICLE_KEYS`
+    settings, in first-seen order.
+
+    What every worker of a study meets again and again, so it may build them while it starts
+    (:func:`prepare`, the study runner's warm-up) rather than in its first case of each. A
+    vehicle of one case alone is left to that case: built in one worker, not in every one.
+    """
+    import json
+
+    seen: dict[str, list] = {}
+    for s in settings:
+        v = {k: s[k] for k in VEHICLE_KEYS if k in s}
+        entry = seen.setdefault(json.dumps(v, sort_keys=True, default=str), [v, 0])
+        entry[1] += 1
+    return [v for v, n in seen.values() if n >= 2]
+
+
+def prepare(vehicles: list[dict]) -> list:
+    """In a worker: build each of ``vehicles`` (:func:`shared_vehicles`) into this process's
+    caches, through :func:`problem` of its settings alone, and fly its box-centre design once
+    (the kernels its flight needs, e.g. the retropropulsion's, loaded from numba's cache). A
+    vehicle that does not build is skipped: its cases fail in their own evaluation, with the
+    error recorded there. Returns the sizing problems built."""
+    import numpy as np
+    from aeroshell.sizing import flight_sizing
+
+    built = []
+    for v in vehicles:
+        try:
+            p = problem(v)
+            flight_sizing.evaluate_design(
+                np.array([0.5 * (x.lower + x.upper) for x in p.variables]), p)
+        except Exception:  # noqa: BLE001 - each case records its own error
+            continue
+        built.append(p)
+    return built
