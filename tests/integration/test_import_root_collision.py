@@ -3,14 +3,21 @@ own the top-level names ``trajectory`` (a polyline codec, 0.1.1 wheel) and ``aer
 an sdist) without touching them, and uninstalling aeroshell leaves them working.
 
 A fresh venv; needs the package index (or a pip configured with a local one) and builds
-aeroshell from this checkout (non-editable). Slow: run with ``--run-slow``.
+aeroshell from this checkout (non-editable). aeroshell's own dependencies are not installed
+again (a full install of them, ~1 GB, took 60 of the test's 90 s): the venv sees this
+interpreter's installed distributions through a ``.pth`` file, after its own site-packages
+and with aeroshell, the installers and any other ``.pth`` left out, so pip finds them
+installed and puts aeroshell alone into the venv (the README's install, which fetches them,
+is the fresh-clone CI run's). Slow: run with ``--run-slow``.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
+import sysconfig
 import textwrap
 import venv
 from pathlib import Path
@@ -54,10 +61,34 @@ def _others(py, cwd):
 
     return json.loads(_run(py, "-c", OTHERS, cwd=cwd).stdout.strip().splitlines()[-1])
 
+#: What the venv must not see of this interpreter's site-packages: aeroshell itself (the
+#: test installs it), the PyPI names under test, the installers (the venv has its own) and
+#: every ``.pth`` (an editable install's finder among them).
+_LEFT_OUT = {"aeroshell", "trajectory", "aero", "pip", "setuptools", "wheel", "pkg_resources",
+             "_distutils_hack", "__pycache__"}
+
+
+def _dependencies_seen_by(env_dir: Path, py: Path, links: Path) -> None:
+    """Make the venv at ``env_dir`` see this interpreter's installed distributions (but
+    :data:`_LEFT_OUT`) through a folder of links to them, on its path after its own."""
+    links.mkdir()
+    ours = Path(sysconfig.get_paths()["purelib"])
+    for entry in ours.iterdir():
+        stem = re.split(r"[-.]", entry.name, maxsplit=1)[0].lower()
+        if (stem in _LEFT_OUT or entry.name.endswith(".pth")
+                or entry.name.startswith("__editable__")):
+            continue
+        (links / entry.name).symlink_to(entry)
+    site = _run(py, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])",
+                cwd=env_dir).stdout.strip()
+    (Path(site) / "zz_suite_dependencies.pth").write_text(f"{links}\n")
+
+
 def test_aeroshell_installs_and_uninstalls_beside_pypi_trajectory_and_aero(tmp_path):
     env_dir = tmp_path / "venv"
     venv.EnvBuilder(with_pip=True, system_site_packages=False).create(env_dir)
     py = env_dir / ("Scripts" if os.name == "nt" else "bin") / "python"
+    _dependencies_seen_by(env_dir, py, tmp_path / "dependencies")
     work = tmp_path / "work"
     work.mkdir()
     _run(py, "-m", "pip", "install", "-q", "trajectory==0.1.1", "aero==0.3.6a", cwd=work)
