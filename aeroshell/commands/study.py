@@ -162,7 +162,7 @@ def run(args) -> int:
     else:
         print(f"study {s.name}: {summary.n_cases} cases, {summary.skipped} already done, "
               f"{summary.computed} computed ({summary.failed} failed) -> {summary.store}"
-              + (f" (workers started in {summary.startup_seconds:.1f} s)"
+              + (f" (workers started and warmed in {summary.startup_seconds:.1f} s)"
                  if summary.startup_seconds > 0 else ""))
         for line in _headlines(folder):
             print(line)
