@@ -22,7 +22,8 @@ on a cluster of your own, the same options):
   larger temporary array of a flight (the crew limit's levels x segments, the history columns)
   is mapped and faulted in afresh: the crew limit's kernel took 4 x as long in a Dask worker
   as in a loky one, and a size case ~40 % longer. Unset, glibc keeps its own adaptive
-  thresholds, as in any other process.
+  thresholds, as in any other process (one set in this process's environment is kept: the
+  workers inherit it).
 - the workers' statistical profiler (``distributed.worker.profile``, a stack sample every
   10 ms, for a dashboard the local cluster does not start). Each item also runs
 through :func:`aeroshell.sizing.executors._single_threaded`, which pins numba to one thread in the

@@ -130,7 +130,7 @@ def test_dask_local_cluster_and_joblib_match_serial(tmp_path, evaluator_module):
         assert abs(r["mean"] - int(cid.split("=")[1])) < 0.15
 
 
-def test_a_study_runs_on_the_ecosystems_executors(tmp_path, evaluator_module):
+def test_a_study_runs_on_the_ecosystems_executors(tmp_path, evaluator_module, request):
     """A ProcessPoolExecutor, loky's reusable executor and a Dask client's executor
     (``distributed.Client.get_executor()``) run a study like the named executors do."""
     import multiprocessing
@@ -141,6 +141,11 @@ def test_a_study_runs_on_the_ecosystems_executors(tmp_path, evaluator_module):
 
     s = st.load(str(_study_file(tmp_path, 4, 0.0)))
     want = _results_by_executor(s, tmp_path, ("serial",), 4)["serial"]
+    # a plain LocalCluster's nannies write their pre-spawn environment (Dask's
+    # MALLOC_TRIM_THRESHOLD_, OMP_NUM_THREADS, ...) into this process's for good: given back
+    # after, as aeroshell's own executor does, so that later tests' workers do not inherit it
+    saved = dict(os.environ)
+    request.addfinalizer(lambda: (os.environ.clear(), os.environ.update(saved)))
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster, Client(cluster) as client:
         pools = {"process-pool": ProcessPoolExecutor(
@@ -168,6 +173,35 @@ def test_dask_workers_run_numba_single_threaded():
 
 def _numba_threads(_):
     return os.environ.get("NUMBA_NUM_THREADS")
+
+
+def test_dask_workers_reuse_freed_memory_and_run_no_profiler():
+    """A LocalCluster's worker keeps glibc's adaptive allocation thresholds: a freed 640 kB
+    array (a crew-limit table's size) is reused, not mapped and faulted in afresh each time
+    (Dask's default MALLOC_TRIM_THRESHOLD_ fixes the mmap threshold at 128 kB: ~157 page
+    faults per array); and its stack profiler is off."""
+    with dask_executor.DaskExecutor(workers=1) as ex:
+        ((_, (faults, trim, profile)),) = list(ex.map(_faults_per_array, [0]))
+    assert trim is None and profile is False
+    assert faults < 20, f"{faults:.0f} page faults per 640 kB array"
+
+
+def _faults_per_array(_):
+    import resource
+
+    import dask
+    import numpy as np
+
+    a = np.ones((200, 400))  # the first one freed raises glibc's mmap threshold past it
+    del a
+    f0 = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    for _ in range(50):
+        a = np.empty((200, 400))
+        a.fill(1.0)
+        del a
+    faults = (resource.getrusage(resource.RUSAGE_SELF).ru_minflt - f0) / 50
+    return (faults, os.environ.get("MALLOC_TRIM_THRESHOLD_"),
+            dask.config.get("distributed.worker.profile.enabled"))
 
 
 def test_bad_scheduler_address_is_one_line(tmp_path):
