@@ -24,7 +24,8 @@ In one process, with the CPU named (:mod:`machine`):
   vehicle built in each worker), and for the serial run (a fresh process of its own, as each
   worker is) the same warm-up in that process;
   ``--study-repeats`` runs of each in turn: the cases' best and median wall, speed-up and
-  efficiency, then the whole first run's with its start-up (later runs find the pool warm:
+  efficiency, then the whole first run's with all its start-up, the pool's or cluster's own
+  start included (later runs find the pool warm:
   it is warmed once per study, :meth:`aeroshell.sizing.executors.JoblibExecutor.warm`).
 
 The two cores are the machine's only ones: anything else running on it lowers the two-worker
@@ -157,8 +158,8 @@ def main(argv=None) -> int:
 
         tmp_dask = tempfile.mkdtemp(prefix="bench-workers-dask-")
         dask = DaskExecutor(2, local_directory=tmp_dask)
-        print(f"\nstart-up, wall: Dask LocalCluster of 2 started and warmed "
-              f"{dask.warm(warm_up):.2f} s")
+        t_dask = dask.warm(warm_up)
+        print(f"\nstart-up, wall: Dask LocalCluster of 2 started and warmed {t_dask:.2f} s")
     study = _study(a.cases, a.population, a.generations)
     # the serial runs in a fresh process of their own, as each worker is one (this process
     # holds the Dask scheduler and the results of the runs above)
@@ -186,12 +187,17 @@ def main(argv=None) -> int:
         w, st, busy, _ = min(runs_, key=lambda x: x[0] - x[1])
         print(_line(name, [x[0] - x[1] for x in runs_], base) + f" {busy:8.2f} "
               f"{busy / (w - st) / (1 if name == 'serial' else 2):10.2f}")
-    print("the whole first run (start-up included: later runs find the workers warm)")
+    print("the whole first run, start-up included (the serial process's imports and vehicle; "
+          "the pool's or cluster's start above and the study's warm-up): later runs find the "
+          "workers warm")
     print(f"{'executor':<24s} {'wall s':>8s} {'start-up':>8s} {'speed-up':>9s} "
           f"{'efficiency':>11s}")
     base = res["serial"][0][0]
+    started = {"serial": 0.0, "loky pool, 2 workers": t_pool,
+               "Dask LocalCluster, 2": t_dask if dask is not None else 0.0}
     for name, runs_ in res.items():
         w, st, _, _ = runs_[0]
+        w, st = w + started[name], st + started[name]
         eff = "-" if name == "serial" else f"{base / w / 2:.2f}"
         print(f"{name:<24s} {w:8.2f} {st:8.2f} {base / w:9.2f} {eff:>11s}")
     if dask is not None:
