@@ -387,6 +387,18 @@ def size_case(problem: SizingProblem, options: op.GAOptions | None = None,
                       list(final.constraints))
 
 
+def centre(problem: SizingProblem) -> np.ndarray:
+    """The design at the centre of ``problem``'s box: each variable halfway between its
+    bounds (in the variable's own units)."""
+    return np.array([0.5 * (v.lower + v.upper) for v in problem.variables])
+
+
+def fly_centre(problem: SizingProblem) -> op.Evaluation:
+    """Evaluate ``problem``'s box-centre design (:func:`centre`): the flight that loads a
+    vehicle's kernels from numba's cache."""
+    return evaluate_design(centre(problem), problem)
+
+
 def warm_up(_=None) -> int:
     """In a worker: import the flying and sizing modules and fly the built-in ``msl`` case's
     middle design once, so that the kernels are loaded from numba's cache before the first
@@ -394,6 +406,5 @@ def warm_up(_=None) -> int:
     executors' ``warm`` runs it. Returns the worker's pid."""
     import os
 
-    problem = load("msl")
-    evaluate_design(np.array([0.5 * (v.lower + v.upper) for v in problem.variables]), problem)
+    fly_centre(load("msl"))
     return os.getpid()

@@ -312,15 +312,13 @@ def prepare(vehicles: list[dict]) -> list:
     (the kernels its flight needs, e.g. the retropropulsion's, loaded from numba's cache). A
     vehicle that does not build is skipped: its cases fail in their own evaluation, with the
     error recorded there. Returns the sizing problems built."""
-    import numpy as np
     from aeroshell.sizing import flight_sizing
 
     built = []
     for v in vehicles:
         try:
             p = problem(v)
-            flight_sizing.evaluate_design(
-                np.array([0.5 * (x.lower + x.upper) for x in p.variables]), p)
+            flight_sizing.fly_centre(p)
         except Exception:  # noqa: BLE001 - each case records its own error
             continue
         built.append(p)

@@ -162,7 +162,7 @@ def test_iad_sized_on_the_design_deployment_pressure():
 
     problem = sc.problem({"vehicle": "sphere_cone_10m", "entry_mass_t": 40,
                           "entry_velocity_kms": 4.0, "decelerator": "iad30"})
-    x = [0.5 * (v.lower + v.upper) for v in problem.variables]
+    x = fs.centre(problem)
     _, res, led, _ = ps.fly(problem, x)
     q0 = led.inputs["flown_q_deploy"]
     assert led.inputs["q_deploy"] == q0

@@ -90,7 +90,7 @@ def test_case_caches_give_the_flight_of_empty_caches(case):
     flights = {}
     for name in (case, other):
         p = fs.load(name)
-        x = np.array([0.5 * (v.lower + v.upper) for v in p.variables])
+        x = fs.centre(p)
         flights[name] = fs.apply(p.flight, p.variables, x, jettison=lg.Jettison(p.sizing))
     cached = {n: _digest(fly.fly(f, history="columns", stride=5)) for n, f in flights.items()}
     again = _digest(fly.fly(flights[case], history="columns", stride=5))
