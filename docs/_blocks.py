@@ -3,7 +3,17 @@ Markdown file replaced by a script's output (the markers kept)."""
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
+
+
+def cpu() -> str:
+    """The CPU's model name with its family and model (benchmarks/machine.py's), for the
+    line of a generated block that states its run times."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    import machine
+
+    return machine.cpu_model()
 
 
 def write_block(path: Path, begin: str, end: str, block: str) -> None:

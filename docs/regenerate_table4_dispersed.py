@@ -32,7 +32,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "docs"))
 
-from _blocks import write_block  # noqa: E402  (docs/_blocks.py)
+from _blocks import cpu, write_block  # noqa: E402  (docs/_blocks.py)
 from aeroshell.sizing import flight_sizing as fs  # noqa: E402
 from aeroshell.sizing import optimise as op  # noqa: E402
 from aeroshell.sizing import paper_tables as pt  # noqa: E402
@@ -45,14 +45,6 @@ BEGIN = "<!-- BEGIN regenerate_table4_dispersed.py -->"
 END = "<!-- END regenerate_table4_dispersed.py -->"
 HBEGIN = "<!-- BEGIN regenerate_table4_dispersed.py human -->"
 HEND = "<!-- END regenerate_table4_dispersed.py human -->"
-
-
-def _cpu() -> str:
-    """The CPU's model name with its family and model (benchmarks/machine.py's)."""
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    import machine
-
-    return machine.cpu_model()
 
 
 def compute(samples: int, seed: int, robust_samples: int, workers: int,
@@ -88,7 +80,7 @@ def compute(samples: int, seed: int, robust_samples: int, workers: int,
     rows = pt.table4_columns(free3.nominal_ledger.rows(fold_propulsion=True),
                              chosen.ledger.rows(fold_propulsion=True))
     return {"samples": samples, "seed": seed, "robust_samples": robust_samples,
-            "workers": workers, "cpu": _cpu(), "guidance": guidance,
+            "workers": workers, "cpu": cpu(), "guidance": guidance,
             "table": rows,
             "column_3sigma": "nominal optimum" if chosen is nom3 else "robust optimum",
             "chosen_nominal_rows": chosen.nominal_ledger.rows(fold_propulsion=True),
@@ -147,7 +139,7 @@ def compute_human(samples: int, seed: int, robust_samples: int, workers: int) ->
                                   workers=workers, guidance=g)
         rows[f"robust optimum, {g}"] = _human_row(r)
     return {"samples": samples, "seed": seed, "robust_samples": robust_samples,
-            "workers": workers, "cpu": _cpu(), "rows": rows, "seconds": secs}
+            "workers": workers, "cpu": cpu(), "rows": rows, "seconds": secs}
 
 
 def human_block(d: dict) -> str:

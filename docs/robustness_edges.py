@@ -46,6 +46,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "docs"))
+
+from _blocks import cpu  # noqa: E402  (docs/_blocks.py)
 
 #: A GA study small enough that one run takes a few seconds on two workers (four cases, a
 #: 6 x 3 GA each); the settings are those of studies/builtin/paper-trades.toml's [quick].
@@ -407,14 +410,6 @@ def bench(n: int = 4000, reps: int = 5) -> str:
                       *rows, ""])
 
 
-def _cpu() -> str:
-    """The CPU's model name with its family and model (benchmarks/machine.py's)."""
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-    import machine
-
-    return machine.cpu_model()
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--points", type=int, default=30, help="SIGINT times per command")
@@ -440,7 +435,7 @@ def main(argv: list[str] | None = None) -> int:
     parts = a.only or (["startup"] if a.startup_points else []) + ["size", "study", "kill"] + (
         ["dask"] if a.dask_points else []) + ["bench"]
     load = os.getloadavg()[0]
-    print(f"CPU: {_cpu()} ({os.cpu_count()} logical cores), load average {load:.1f} at the "
+    print(f"CPU: {cpu()} ({os.cpu_count()} logical cores), load average {load:.1f} at the "
           f"start; command `python docs/robustness_edges.py --points {a.points} --kills "
           f"{a.kills} --dask-points {a.dask_points} --startup-points {a.startup_points}`\n")
     lengths = {}
