@@ -56,3 +56,22 @@ def _map_source_floors() -> None:
 
 
 _map_source_floors()
+
+#: Why the portable arithmetic could not be set (a bad ``AEROSHELL_ARITHMETIC``), or None; the
+#: command line reports it as its one-line error.
+ARITHMETIC_ERROR: str | None = None
+
+
+def _pin_arithmetic() -> None:
+    """numba's target and numpy's loops pinned to x86-64-v3 before either is imported
+    (:mod:`aeroshell.checks.arithmetic`: the same optima on every x86-64 machine)."""
+    global ARITHMETIC_ERROR
+    from aeroshell.checks import arithmetic
+
+    try:
+        arithmetic.pin()
+    except ValueError as exc:
+        ARITHMETIC_ERROR = str(exc)
+
+
+_pin_arithmetic()

@@ -160,6 +160,10 @@ def _main(argv: list[str] | None) -> int:
 
     warnings.filterwarnings("ignore", message=".*zmq.eventloop.*")
     try:
+        import aeroshell
+
+        if aeroshell.ARITHMETIC_ERROR:
+            raise ValueError(aeroshell.ARITHMETIC_ERROR)
         words = sys.argv[1:] if argv is None else argv
         parser = build_parser(words[0] if words else None)  # the command's parser only
         args = parser.parse_args(argv)

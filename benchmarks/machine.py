@@ -1,6 +1,8 @@
 """The machine a benchmark ran on, in one line (standard library only, so a peer's venv can
 import it too): the CPU's model name with its family and model numbers, cores, Python and
-the load average. Every timed benchmark prints it (benchmarks/README.md)."""
+the load average, and the arithmetic compiled for (``x86-64-v3`` where aeroshell pinned it,
+:mod:`aeroshell.checks.arithmetic`, read from the environment; ``host`` otherwise). Every
+timed benchmark prints it (benchmarks/README.md)."""
 
 from __future__ import annotations
 
@@ -34,13 +36,15 @@ def cpu_model() -> str:
 
 
 def describe() -> str:
-    """``machine: MODEL (cpu family F, model M), N cores, python X.Y.Z, load average a, b, c``."""
+    """``machine: MODEL (cpu family F, model M), N cores, python X.Y.Z, load average a, b, c,
+    compiled for TARGET``."""
     try:
         la = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     except OSError:
         la = "unknown"
     return (f"machine: {cpu_model()}, {os.cpu_count()} cores, python "
-            f"{platform.python_version()}, load average {la}")
+            f"{platform.python_version()}, load average {la}, compiled for "
+            f"{os.environ.get('NUMBA_CPU_NAME') or 'host'}")
 
 
 if __name__ == "__main__":

@@ -317,17 +317,14 @@ def rewrite_docs(ctx: Context, root: Path, check: bool = False) -> list[str]:
 # ------------------------------------------------------------------------------ running
 
 def machine() -> dict:
-    """CPU model (/proc/cpuinfo), core count, OS and Python of this machine."""
-    cpu = platform.processor() or "unknown"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.lower().startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return {"cpu": cpu, "cores": os.cpu_count(), "system": platform.platform(),
-            "python": platform.python_version()}
+    """CPU model with its family and model (docs/_blocks.cpu), core count, OS, Python and the
+    arithmetic the studies ran with (:func:`aeroshell.checks.arithmetic.describe`)."""
+    sys.path.insert(0, str(ROOT / "docs"))
+    from _blocks import cpu
+    from aeroshell.checks import arithmetic
+
+    return {"cpu": cpu(), "cores": os.cpu_count(), "system": platform.platform(),
+            "python": platform.python_version(), "arithmetic": arithmetic.describe()}
 
 
 def commit() -> dict:

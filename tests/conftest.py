@@ -15,6 +15,8 @@ import warnings
 import pytest
 from hypothesis import settings
 
+import aeroshell  # noqa: F401 - pins the arithmetic before anything imports numpy
+
 # CI runs the property tests on a fixed set of examples (reproducible landings); local runs
 # explore new examples each time and keep failures in .hypothesis/.
 settings.register_profile("ci", derandomize=True, print_blob=True)

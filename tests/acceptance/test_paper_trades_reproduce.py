@@ -3,14 +3,18 @@ quote) still follow from the code.
 
 1. Every stored case: its optimum design (the ``x_*`` columns) flown and sized again without
    the GA gives the stored payload, heat load and peak dynamic pressure, and the same
-   feasibility. The evaluation is deterministic up to floating point: on the machine that wrote
-   the CSV the deviations are 0 (on the other machine kind 6e-16 in heat load and peak q and
-   8.1 g of payload), so the tolerances below are tight but cross-CPU safe.
+   feasibility.
 2. Four cases (blunt and slender, IAD and retropropulsion, orbit and direct) re-optimised by
-   the GA with their study seed (best of three runs, as stored) give the stored payload within
-   2 %: seeds 1 and 2 land at most 1.56 % from the stored optima
-   (`python benchmarks/paper_trades_seed_spread.py`), and a CPU whose floating point sends the
-   GA down another path lands like another seed.
+   the GA with their study seed (best of three runs, as stored) give the stored payload.
+
+The stored results were computed with the portable arithmetic (x86-64-v3,
+:mod:`aeroshell.checks.arithmetic`), which this process runs with on an x86-64 machine: then
+both must come back **bit for bit** (``==``), whatever the CPU. Where the arithmetic is the
+host's (another architecture, ``AEROSHELL_ARITHMETIC=host``) the evaluation differs in the
+last bits (seen: 6e-16 in heat load and peak q, 8.1 g of payload), so 1. allows 1e-6, and a
+last bit can send the GA down another path, which lands like another seed: 2. allows 2 %
+(seeds 1 and 2 land at most 1.56 % from the stored optima,
+`python benchmarks/paper_trades_seed_spread.py`).
 
 The first test also checks ``paper-trades-paper-implied`` (the same factorial under the
 paper-implied IAD mass, ``--reading paper-implied``). ``AEROSHELL_PAPER_TRADES_CSV`` points
@@ -25,6 +29,7 @@ import os
 from pathlib import Path
 
 import pytest
+from aeroshell.checks import arithmetic
 
 ROOT = Path(__file__).resolve().parents[2]
 RESULTS = ROOT / "docs" / "studies_results"
@@ -35,12 +40,16 @@ STORED = {"paper-trades": ("paper-trades", None, CSV),
           "paper-trades-paper-implied": ("paper-trades", "paper-implied",
                                          RESULTS / "paper-trades-paper-implied.csv")}
 
-#: Re-evaluation tolerances: heat load and peak q relative; payload as a fraction of m0.
-REL_FLIGHT = 1.0e-6
-PAYLOAD_OF_ENTRY_MASS = 1.0e-6
+#: The portable arithmetic (the stored results' own): every number must come back with ``==``.
+EXACT = arithmetic.describe()["portable"]
+#: Re-evaluation tolerances on the host's arithmetic: heat load and peak q relative; payload
+#: as a fraction of m0 (0 with the portable arithmetic).
+REL_FLIGHT = 0.0 if EXACT else 1.0e-6
+PAYLOAD_OF_ENTRY_MASS = 0.0 if EXACT else 1.0e-6
 #: GA re-run tolerance, relative to the stored payload (1.3 x the largest deviation of another
-#: seed from the stored optimum, 1.56 %: benchmarks/paper_trades_seed_spread.py).
-GA_REL = 0.02
+#: seed from the stored optimum, 1.56 %: benchmarks/paper_trades_seed_spread.py; 0 with the
+#: portable arithmetic).
+GA_REL = 0.0 if EXACT else 0.02
 
 #: The GA subset: the cases whose optima spread least over seeds (docs/studies.md).
 GA_CASES = (
@@ -114,4 +123,7 @@ def test_ga_reoptimises_to_the_stored_payload(stored, cases, case_id):
     r = rows.iloc[0]
     out = evaluators.size(cases[case_id])
     assert bool(out["feasible"]) == bool(r["feasible"])
-    assert out["payload"] == pytest.approx(float(r["payload"]), rel=GA_REL)
+    if EXACT:
+        assert out["payload"] == float(r["payload"])
+    else:
+        assert out["payload"] == pytest.approx(float(r["payload"]), rel=GA_REL)

@@ -50,6 +50,7 @@ def assembly(tmp_path_factory):
     env = dict(os.environ)
     env["NUMBA_CACHE_DIR"] = str(tmp_path_factory.mktemp("numba_cache"))
     env["NUMBA_CPU_NAME"] = "skylake"
+    env.pop("NUMBA_CPU_FEATURES", None)  # the host's features (the suite's pin sets "")
     env["PYTHONPATH"] = ROOT + os.pathsep + env.get("PYTHONPATH", "")
     r = subprocess.run([sys.executable, "-c", _SNIPPET], capture_output=True, text=True,
                        env=env, cwd=ROOT, timeout=600)

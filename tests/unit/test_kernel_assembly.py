@@ -60,6 +60,7 @@ GATHER_MODEL = "skylake"
 
 def _compile_in_child(snippet: str, env: dict) -> dict:
     env = {**env, "NUMBA_CPU_NAME": GATHER_MODEL}
+    env.pop("NUMBA_CPU_FEATURES", None)  # the host's instruction set (the suite's pin sets "")
     env["PYTHONPATH"] = ROOT + os.pathsep + env.get("PYTHONPATH", "")
     r = subprocess.run([sys.executable, "-c", snippet], capture_output=True, text=True,
                        env=env, cwd=ROOT, timeout=600)
