@@ -104,7 +104,7 @@ def main(argv=None) -> None:
     ap.add_argument("--arithmetic", choices=("host", "portable", "both"), default="both")
     ap.add_argument("--no-ga", action="store_true", help="skip the whole study (2 min each)")
     args = ap.parse_args(argv)
-    print(machine.describe().rsplit(", compiled for", 1)[0])
+    print(machine.describe().rsplit(", aeroshell compiled for", 1)[0])
     modes = ("host", "portable") if args.arithmetic == "both" else (args.arithmetic,)
     for mode in modes:
         r = refly(mode)
