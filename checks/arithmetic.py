@@ -126,3 +126,16 @@ def describe() -> dict:
     return {"numba_target": numba_target, "numba_features": features,
             "numpy_above_v3_off": numpy_v3,
             "portable": numba_target == NUMBA_TARGET and features == "" and numpy_v3}
+
+
+def shell_exports(environ=None) -> str:
+    """The arithmetic's variables of ``environ`` (default ``os.environ``, which
+    ``import aeroshell`` has pinned) as POSIX shell ``export`` lines: for processes that import
+    numpy before aeroshell can pin it, such as ``dask worker``:
+    ``eval "$(python -m aeroshell.checks.exports)"`` in the shell that starts them."""
+    import shlex
+
+    environ = os.environ if environ is None else environ
+    return "".join(f"export {k}={shlex.quote(environ[k])}\n"
+                   for k in ("NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES", "NPY_DISABLE_CPU_FEATURES")
+                   if k in environ)

@@ -95,6 +95,30 @@ def _refused(address: str) -> str | None:
         return None
 
 
+def _warn_other_arithmetic(client, address: str) -> None:
+    """Warn (one line) when a running cluster's workers compute with another arithmetic than
+    this process (:mod:`aeroshell.checks.arithmetic`): ``dask worker`` imports numpy before
+    aeroshell can pin it, so workers started without the pin's variables run numpy's host
+    loops, and their results may differ in the last bits (a GA's optimum with them)."""
+    import warnings
+
+    from aeroshell.checks import arithmetic
+
+    ours = arithmetic.describe()
+    theirs = client.run(arithmetic.describe)
+    other = sorted(w for w, d in theirs.items() if d != ours)
+    if other:
+        d = theirs[other[0]]
+        warnings.warn(
+            f"{len(other)} of the {len(theirs)} Dask workers at {address} compute with another "
+            f"arithmetic than this process (numba {d['numba_target']}, numpy's loops above "
+            f"x86-64-v3 {'off' if d['numpy_above_v3_off'] else 'on'}; here numba "
+            f"{ours['numba_target']}, {'off' if ours['numpy_above_v3_off'] else 'on'}): their "
+            "results may differ in the last bits, and a GA's optima with them; start the "
+            "workers in a shell that ran eval \"$(python -m aeroshell.checks.exports)\" "
+            "(docs/studies.md, \"One arithmetic\")", RuntimeWarning, stacklevel=2)
+
+
 class DaskExecutor:
     """A dask.distributed cluster behind the :mod:`aeroshell.sizing.executors` interface.
 
@@ -125,6 +149,7 @@ class DaskExecutor:
         self.local_directory = None if local_directory is None else str(local_directory)
         self._client = None
         self._cluster = None
+        self._arithmetic_checked = False
 
     def connect(self):
         """The client: a running scheduler reached (``ValueError`` naming it if it cannot be),
@@ -188,6 +213,11 @@ class DaskExecutor:
         index = {f.key: i for i, f in enumerate(futures)}
         try:
             for fut in as_completed(futures):
+                if self.scheduler is not None and not self._arithmetic_checked:
+                    # a running cluster's workers were started by the user: once one has
+                    # answered (a worker may join after the connect), ask them all
+                    self._arithmetic_checked = True
+                    _warn_other_arithmetic(client, self.scheduler)
                 try:
                     result = fut.result()
                 except Exception as exc:  # noqa: BLE001 - a lost worker, a pickling error

@@ -8,8 +8,10 @@ separate processes, as a user's cluster would be), so it never skips.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -32,15 +34,12 @@ def _dask_cli() -> list[str]:
     return [exe]
 
 
-@pytest.fixture(scope="module")
-def scheduler(tmp_path_factory):
-    address = os.environ.get("AEROSHELL_TEST_SCHEDULER")
-    if address:
-        yield address
-        return
-    tmp = tmp_path_factory.mktemp("dask")
+@contextlib.contextmanager
+def _cluster(tmp: Path, env: dict, workers: int = 2):
+    """A scheduler and ``workers`` single-threaded workers on loopback, separate processes
+    started with ``env`` (as a user's shell would start them); yields the address."""
     file = tmp / "scheduler.json"
-    env = {**os.environ, "NUMBA_NUM_THREADS": "1"}
+    env = {**env, "NUMBA_NUM_THREADS": "1"}
     procs = [subprocess.Popen([*_dask_cli(), "scheduler", "--host", "127.0.0.1", "--port", "0",
                                "--no-dashboard", "--scheduler-file", str(file)],
                               env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
@@ -50,7 +49,7 @@ def scheduler(tmp_path_factory):
             time.sleep(0.2)
         assert file.exists(), "the dask scheduler did not start"
         address = json.loads(file.read_text())["address"]
-        for _ in range(2):
+        for _ in range(workers):
             procs.append(subprocess.Popen(
                 [*_dask_cli(), "worker", address, "--nthreads", "1", "--no-dashboard"],
                 env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
@@ -66,6 +65,16 @@ def scheduler(tmp_path_factory):
                     p.wait(timeout=20)
                 except subprocess.TimeoutExpired:
                     p.kill()
+
+
+@pytest.fixture(scope="module")
+def scheduler(tmp_path_factory):
+    address = os.environ.get("AEROSHELL_TEST_SCHEDULER")
+    if address:
+        yield address
+        return
+    with _cluster(tmp_path_factory.mktemp("dask"), dict(os.environ)) as address:
+        yield address
 
 
 @pytest.mark.slow
@@ -100,3 +109,36 @@ def test_an_unreachable_scheduler_is_one_line(tmp_path):
     assert r.returncode == 2
     assert r.stderr.count("\n") == 1 and "127.0.0.1:9" in r.stderr, r.stderr
     assert not Path(tmp_path / "x" / "results.sqlite").exists()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("worker_env", ["host", "exports"])
+def test_workers_of_another_arithmetic_are_named_in_one_warning(tmp_path, worker_env):
+    """Workers started with the host's arithmetic (``AEROSHELL_ARITHMETIC=host``: the pin
+    does not apply there) get one warning line naming the way out; workers started from a
+    shell that ran ``eval "$(python -m aeroshell.checks.exports)"`` (the variables this
+    process has) get none. The results are written either way."""
+    from aeroshell.checks import arithmetic
+
+    pinned = ("NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES", "NPY_DISABLE_CPU_FEATURES")
+    env = {k: v for k, v in os.environ.items() if k not in pinned}
+    if worker_env == "host":
+        env["AEROSHELL_ARITHMETIC"] = "host"
+    else:
+        env.update(shlex.split(line)[1].split("=", 1)
+                   for line in arithmetic.shell_exports().splitlines())
+    f = tmp_path / "s.toml"
+    f.write_text(STUDY)
+    with _cluster(tmp_path, env, workers=1) as address:
+        r = subprocess.run([sys.executable, "-m", "aeroshell.cli", "study", str(f), "-o",
+                            str(tmp_path / "out"), "--scheduler", address], capture_output=True,
+                           text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    warned = [x for x in r.stderr.splitlines() if "another arithmetic" in x]
+    if worker_env == "host" and arithmetic.describe()["portable"]:
+        assert len(warned) == 1, r.stderr
+        assert warned[0].startswith(f"aeroshell: warning: 1 of the 1 Dask workers at {address}")
+        assert 'python -m aeroshell.checks.exports' in warned[0]
+    else:
+        assert warned == [], r.stderr
+    assert (tmp_path / "out" / "results.sqlite").is_file()

@@ -114,3 +114,21 @@ def test_host_keeps_the_hosts_code():
     out = _fresh("import os\nprint(json.dumps({k: os.environ.get(k) for k in "
                  f"{PINNED!r}}}))\n", AEROSHELL_ARITHMETIC="host")
     assert out == dict.fromkeys(PINNED)
+
+
+@pytest.mark.skipif(not ON_V3, reason="the pin applies on an x86-64-v3 Linux machine only")
+def test_exports_are_shell_lines_that_give_the_pin():
+    """``eval "$(python -m aeroshell.checks.exports)"`` (what .ci/run does before it starts
+    its Dask workers) sets what ``import aeroshell`` sets; nothing under the host's code."""
+    e = {k: v for k, v in os.environ.items() if k not in PINNED and k != arithmetic.SWITCH}
+    e["PYTHONPATH"] = str(ROOT)
+    script = ('eval "$(' + sys.executable + ' -m aeroshell.checks.exports)"; '
+              'printf "%s|%s|%s" "$NUMBA_CPU_NAME" "${NUMBA_CPU_FEATURES-unset}" '
+              '"$NPY_DISABLE_CPU_FEATURES"')
+    r = subprocess.run(["sh", "-c", script], capture_output=True, text=True, env=e, cwd=ROOT,
+                       timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout == "x86-64-v3||X86_V4 AVX512_ICL AVX512_SPR"
+    r = subprocess.run([sys.executable, "-m", "aeroshell.checks.exports"], capture_output=True,
+                       text=True, env={**e, arithmetic.SWITCH: "host"}, cwd=ROOT, timeout=60)
+    assert (r.returncode, r.stdout) == (0, "")
