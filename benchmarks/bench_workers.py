@@ -15,7 +15,11 @@ In one process, with the CPU named (:mod:`machine`):
 * **size msl**: the built-in case's GA (24 x 15 designs, the generations evaluated in two
   chunks per worker) serial in this process and on the warm pool, in turn, ``--repeats``
   times; best and median wall, the speed-up and the efficiency (speed-up / 2); the optima
-  must be the same;
+  must be the same; then the ceiling of any two-worker figure on this machine: the same
+  serial GA in two fresh processes, ``4 x --repeats`` rounds of one alone and both at once
+  in turn (on a host whose two cores slow each other, two at once each take longer:
+  2 x alone / the slower of the pair is what two cores give this work at best), its median
+  and range, and the pool's speed-up as a fraction of it;
 * **the study**: ``--cases`` GA cases (the ``size`` evaluator, the blunt body from orbit with
   retropropulsion at entry masses 20, 30, ... t, each a GA of ``--population`` x
   ``--generations``), serial, on the warm loky pool and on the warm Dask cluster, each into a
@@ -103,6 +107,38 @@ def _serial_child(a, folder: Path):
     return w, st, busy, tuple(tuple(p) for p in payloads)
 
 
+def _side_by_side(rounds: int) -> list[float]:
+    """The machine's two-core ceiling for ``size msl``'s serial GA, per round: two fresh
+    processes (this file with ``--serial-size``) warm themselves (imports, kernels, one GA),
+    then each round runs one GA in the first alone and one in both at once; the round's
+    ceiling is 2 x alone / the slower of the pair. Alone and pair alternate, so a change of
+    the host's speed hits both alike."""
+    import subprocess
+
+    procs = [subprocess.Popen([sys.executable, __file__, "--serial-size", "1"],
+                              stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+             for _ in range(2)]
+
+    def run(ps):
+        for p in ps:
+            p.stdin.write("run\n")
+            p.stdin.flush()
+        return [float(p.stdout.readline()) for p in ps]
+
+    try:
+        for p in procs:  # every child warm
+            assert p.stdout.readline().strip() == "ready", "a --serial-size child failed"
+        out = []
+        for _ in range(rounds):
+            alone = run(procs[:1])[0]
+            out.append(2 * alone / max(run(procs)))
+        return out
+    finally:
+        for p in procs:
+            p.stdin.close()
+            p.wait(timeout=60)
+
+
 def _line(name, walls, base):
     b, m = min(walls), statistics.median(walls)
     return (f"{name:<24s} {b:8.2f} {m:8.2f} {base / b:9.2f} {base / b / 2:11.2f}"
@@ -118,9 +154,16 @@ def main(argv=None) -> int:
     ap.add_argument("--study-repeats", type=int, default=2)
     ap.add_argument("--no-dask", action="store_true")
     ap.add_argument("--serial-study", metavar="FOLDER", help=argparse.SUPPRESS)
+    ap.add_argument("--serial-size", type=int, metavar="REPEATS", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     from aeroshell.sizing import executors as ex
 
+    if a.serial_size:  # a child of _side_by_side: warm, then one GA per "run" line
+        _size_msl(1)
+        print("ready", flush=True)
+        for _line_in in sys.stdin:
+            print(f"{_size_msl(1)[0]!r}", flush=True)
+        return 0
     if a.serial_study:  # the child of _serial_child
         import json
 
@@ -149,6 +192,15 @@ def main(argv=None) -> int:
     base = min(walls["serial"])
     for name, ws in walls.items():
         print(_line(name, ws, base))
+    # the ceiling: two serial GAs side by side in fresh processes against one alone (the same
+    # work, no executor, no generation step shared): what two cores give here at best
+    ceil = _side_by_side(4 * a.repeats)
+    speedup = base / min(walls["loky pool, 2 workers"])
+    print(f"two serial GAs side by side (fresh processes, alone and pair in turn, "
+          f"{len(ceil)} rounds): two cores give {statistics.median(ceil):.2f} x one core's "
+          f"throughput on this work (rounds {min(ceil):.2f}-{max(ceil):.2f}), the ceiling of "
+          f"any two-worker speed-up here; the pool's {speedup:.2f} x is "
+          f"{speedup / statistics.median(ceil):.2f} of it")
 
     # the cluster started only now: its scheduler's thread in this process would otherwise
     # share the GIL with the serial GA and the loky pool's parent above
