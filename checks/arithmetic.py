@@ -16,9 +16,9 @@ What. :func:`pin` sets, where the user has not set them:
 
 - ``NUMBA_CPU_NAME=x86-64-v3`` and ``NUMBA_CPU_FEATURES=""`` (numba's compile target: that
   CPU model's own features; the pair is left alone if the user set either);
-- ``NPY_DISABLE_CPU_FEATURES`` to numpy's AVX-512 dispatch groups (numpy >= 2.4's names; an
-  older numpy does not know them, warns with an ImportWarning, hidden by default, and runs its
-  host loops: :func:`describe` says so).
+- ``NPY_DISABLE_CPU_FEATURES`` to numpy's AVX-512 dispatch groups (numpy >= 2.4's names: an
+  older numpy, which does not know them, is not told and runs its host loops;
+  :func:`describe` says so).
 
 numpy reads its variable when it is first imported and numba when it is first imported, so
 :func:`pin` runs in ``aeroshell/__init__`` before anything of the project imports either; the
@@ -89,9 +89,37 @@ def portable_environment(environ=None, machine: str | None = None,
     out = {}
     if "NUMBA_CPU_NAME" not in environ and "NUMBA_CPU_FEATURES" not in environ:
         out.update(NUMBA_CPU_NAME=NUMBA_TARGET, NUMBA_CPU_FEATURES="")
-    if "NPY_DISABLE_CPU_FEATURES" not in environ:
+    if "NPY_DISABLE_CPU_FEATURES" not in environ and numpy_names_known():
         out["NPY_DISABLE_CPU_FEATURES"] = " ".join(NUMPY_ABOVE_V3)
     return out
+
+
+def numpy_names_known(version: tuple[int, int] | None = None) -> bool:
+    """Whether the numpy that will be imported (``version``: default read from its
+    ``version.py``, without importing it) names its dispatch groups as :data:`NUMPY_ABOVE_V3`
+    (numpy >= 2.4). An older numpy would warn about the unknown names (an ImportWarning, an
+    error under ``-W error``) and run its host loops anyway, so it is not told them; True
+    where the version cannot be read."""
+    version = _numpy_version() if version is None else version
+    return version is None or version >= (2, 4)
+
+
+def _numpy_version() -> tuple[int, int] | None:
+    """numpy's (major, minor) from its ``version.py`` (not imported), or None."""
+    import importlib.util
+
+    try:
+        spec = importlib.util.find_spec("numpy")
+        folder = spec.submodule_search_locations[0]
+        with open(os.path.join(folder, "version.py"), encoding="utf-8") as f:
+            for line in f:
+                name, eq, value = line.partition("=")
+                if eq and name.split(":")[0].strip() == "version":
+                    major, minor = value.strip().strip("\"'").split(".")[:2]
+                    return int(major), int(minor)
+    except (ImportError, AttributeError, TypeError, IndexError, OSError, ValueError):
+        return None
+    return None
 
 
 def pin(environ=None, machine: str | None = None,

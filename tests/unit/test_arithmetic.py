@@ -132,3 +132,16 @@ def test_exports_are_shell_lines_that_give_the_pin():
     r = subprocess.run([sys.executable, "-m", "aeroshell.checks.exports"], capture_output=True,
                        text=True, env={**e, arithmetic.SWITCH: "host"}, cwd=ROOT, timeout=60)
     assert (r.returncode, r.stdout) == (0, "")
+
+
+def test_numpys_version_is_read_without_importing_it():
+    """The pin names numpy >= 2.4's dispatch groups; the version comes from numpy's
+    ``version.py`` (numpy is not imported before the pin) and is the imported one's."""
+    import numpy as np
+
+    major, minor = (int(v) for v in np.__version__.split(".")[:2])
+    assert arithmetic._numpy_version() == (major, minor)
+    assert arithmetic.numpy_names_known((2, 4)) and arithmetic.numpy_names_known((3, 0))
+    # an older numpy would warn about the names (an error under -W error): not told them
+    assert not arithmetic.numpy_names_known((2, 3))
+    assert not arithmetic.numpy_names_known((1, 26))
