@@ -32,9 +32,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import machine  # noqa: E402
+from aeroshell.checks.arithmetic import VARIABLES  # noqa: E402  (the pin's variables)
 
 CSV = ROOT / "docs" / "studies_results" / "paper-trades.csv"
-PINNED = ("NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES", "NPY_DISABLE_CPU_FEATURES")
 #: A payload further than this (relative) from the stored one is at another optimum; nearer,
 #: it differs in the last digits.
 MOVED = 1.0e-6
@@ -62,7 +62,7 @@ print(json.dumps({"arithmetic": arithmetic.describe(), "exp_differ": exp_differ,
 
 
 def _env(mode: str) -> dict:
-    env = {k: v for k, v in os.environ.items() if k not in PINNED}
+    env = {k: v for k, v in os.environ.items() if k not in VARIABLES}
     env["AEROSHELL_ARITHMETIC"] = mode
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
     return env

@@ -5,12 +5,12 @@ bit for bit, whichever machine runs it.
 Why. numba compiles for the host CPU by default, and numpy picks its loops at run time by
 the CPU's features. On a machine with AVX-512, numpy's ``exp``, ``log``, ``power`` and
 others take their own AVX-512 loops, whose results differ from the AVX2 machines' in the
-last bit for ~1-10 % of the arguments, and numba's fast-math loops are vectorised at other
-widths (other summation orders). A GA compares payloads, so a last bit can send it down
-another path: the 81 paper-trades optima made on an AMD Zen 3 (AVX2) came out with 12
-payloads different in the last digits and two infeasible cases at other optima (-211 t
-against 166 kg, -924 against -188 kg) on a Zen 5 (AVX-512), and all 81 equal with ``==``
-once pinned (docs/studies.md, "One arithmetic").
+last bit for some arguments (``exp``: 4.6 % of 2 000 001 in [-30, 30]), and numba's fast-math
+loops are vectorised at other widths (other summation orders). A GA compares payloads, so a
+last bit can send it down another path: the 81 paper-trades optima made on an AMD Zen 3
+(AVX2) came out with 12 payloads different in the last digits and two infeasible cases at
+other optima (-211 t against 166 kg, -924 against -188 kg) on a Zen 5 (AVX-512), and all 81
+equal with ``==`` once pinned (docs/studies.md, "One arithmetic").
 
 What. :func:`pin` sets, where the user has not set them:
 
@@ -25,12 +25,12 @@ numpy reads its variable when it is first imported and numba when it is first im
 processes a study starts (loky, Dask) inherit the variables. A script that imports numpy
 before aeroshell runs numpy on the host's loops: :func:`describe` tells. The pin applies where
 the CPU is seen to run x86-64-v3 (Linux's ``/proc/cpuinfo`` flags: Intel since Haswell, AMD
-since Zen; not some low-power Atom, Celeron and Pentium parts); the kernels are scalar chains
-or 256-bit loops either way, so the speed is that of the host's code (benchmarks/README.md,
-"One arithmetic"). ``AEROSHELL_ARITHMETIC=host`` keeps the host's code (the last bits then
-follow the machine). Other architectures and systems are left alone.
+since Zen; not some low-power Atom, Celeron and Pentium parts); the speed measured the same
+as the host's code within a few per cent (benchmarks/README.md, "One arithmetic").
+``AEROSHELL_ARITHMETIC=host`` keeps the host's code (the last bits then follow the machine).
+Other architectures and systems are left alone.
 
-Imports nothing: it runs on every start, ``--help`` included.
+Imports only the standard library (no numpy: it runs on every start, ``--help`` included).
 """
 
 from __future__ import annotations
@@ -45,6 +45,8 @@ NUMBA_TARGET = "x86-64-v3"
 #: numpy's run-time dispatch groups above x86-64-v3 (numpy >= 2.4).
 NUMPY_ABOVE_V3 = ("X86_V4", "AVX512_ICL", "AVX512_SPR")
 _X86_64 = ("x86_64", "amd64")
+#: The variables the pin sets (and :func:`shell_exports` writes).
+VARIABLES = ("NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES", "NPY_DISABLE_CPU_FEATURES")
 #: The /proc/cpuinfo flags of x86-64-v3 (beyond v2): AVX, AVX2, BMI1/2, F16C, FMA, LZCNT
 #: (``abm``), MOVBE, XSAVE.
 V3_FLAGS = frozenset({"avx", "avx2", "bmi1", "bmi2", "f16c", "fma", "abm", "movbe", "xsave"})
@@ -165,5 +167,4 @@ def shell_exports(environ=None) -> str:
 
     environ = os.environ if environ is None else environ
     return "".join(f"export {k}={shlex.quote(environ[k])}\n"
-                   for k in ("NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES", "NPY_DISABLE_CPU_FEATURES")
-                   if k in environ)
+                   for k in VARIABLES if k in environ)

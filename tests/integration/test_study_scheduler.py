@@ -120,8 +120,7 @@ def test_workers_of_another_arithmetic_are_named_in_one_warning(tmp_path, worker
     process has) get none. The results are written either way."""
     from aeroshell.checks import arithmetic
 
-    pinned = ("NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES", "NPY_DISABLE_CPU_FEATURES")
-    env = {k: v for k, v in os.environ.items() if k not in pinned}
+    env = {k: v for k, v in os.environ.items() if k not in arithmetic.VARIABLES}
     if worker_env == "host":
         env["AEROSHELL_ARITHMETIC"] = "host"
     else:

@@ -14,7 +14,7 @@ import pytest
 from aeroshell.checks import arithmetic
 
 ROOT = Path(__file__).resolve().parents[2]
-PINNED = ("NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES", "NPY_DISABLE_CPU_FEATURES")
+PINNED = arithmetic.VARIABLES
 ON_V3 = (os.uname().machine.lower() in ("x86_64", "amd64") and arithmetic.host_runs_v3()
          and os.environ.get(arithmetic.SWITCH, "portable") == "portable")
 
