@@ -14,12 +14,16 @@ measured clock (the evaluation is one serial chain: the clock is its roof). Then
 designs that ``aeroshell size msl``'s GA (24 x 15, seed 1) evaluates, which fly further than
 random ones (to touchdown, with the descent's thrust iteration): ``evaluate_design`` over them
 and the part of it spent in the kernel calls (``eom.integrate``, numba's dispatch included),
-the rest being Python around the kernel. Then the wall
+the rest being Python around the kernel. Then the same over one GA run of every
+``--trade-every``-th case of ``paper-trades`` (9 of its 81), and what it gives the whole study
+(87 480 evaluations) on two cores: its wall at perfect efficiency, the kernel calls' alone,
+and what the 60 s target leaves the Python. Then the wall
 time of a fresh ``python -c "import ..."`` of ``trajectory.flight_case`` and
 ``sizing.flight_sizing`` (best and median of ``--imports`` runs), and whether that import
 pulls trimesh or scipy.interpolate.
 
-Run: ``python benchmarks/bench_evaluation.py [--repeats 7] [--imports 5]`` (about 30 s).
+Run: ``python benchmarks/bench_evaluation.py [--repeats 7] [--imports 5] [--trade-every 9]``
+(about 70 s).
 """
 
 from __future__ import annotations
@@ -45,6 +49,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--imports", type=int, default=5)
+    ap.add_argument("--trade-every", type=int, default=9,
+                    help="every N-th paper-trades case, one GA each (0: none)")
     a = ap.parse_args(argv)
 
     import numpy as np
@@ -103,12 +109,16 @@ def main(argv=None) -> int:
           f"{med['DataFrame history'] / med['columns history']:.2f} x (median)")
 
     _ga_designs(fs, op_mod(), p, a.repeats)
+    if a.trade_every:
+        _trade_designs(fs, a.trade_every, max(1, a.repeats // 2))
 
     code = ("import sys, time; t = time.perf_counter(); "
             "import aeroshell.trajectory.flight_case, aeroshell.sizing.flight_sizing; "
             "import json; print(json.dumps([time.perf_counter() - t, "
             "'trimesh' in sys.modules, 'scipy.interpolate' in sys.modules]))")
     walls, heavy = [], None
+    if a.imports < 1:
+        return 0
     for _ in range(a.imports):
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                              cwd=ROOT, check=True).stdout
@@ -127,10 +137,9 @@ def op_mod():
     return optimise
 
 
-def _ga_designs(fs, op, p, repeats: int) -> None:
-    """``evaluate_design`` over the designs of ``size msl``'s own GA, and its kernel share."""
-    from aeroshell.trajectory import eom
-
+def _designs(fs, p, options) -> list:
+    """The designs one GA run of ``p`` evaluates (the last, the optimum flown again with its
+    history, left out)."""
     xs = []
     orig = fs.evaluate_design
 
@@ -140,10 +149,18 @@ def _ga_designs(fs, op, p, repeats: int) -> None:
 
     fs.evaluate_design = spy
     try:
-        fs.size_case(p, op.GAOptions(**p.ga, progress=False))
+        fs.size_case(p, options)
     finally:
         fs.evaluate_design = orig
-    xs = xs[:-1]  # the optimum flown again with its DataFrame
+    return xs[:-1]
+
+
+def _kernel_share(fs, runs, repeats: int) -> tuple[float, float, int]:
+    """Best thread CPU of ``evaluate_design`` over every ``(problem, designs)`` of ``runs``
+    in one pass, and the part of that pass spent in the kernel calls (``eom.integrate``,
+    numba's dispatch included), over ``repeats`` passes: ``(total s, kernel s, designs)``."""
+    from aeroshell.trajectory import eom
+
     kernel = [0.0]
     integrate = eom.integrate
 
@@ -159,18 +176,66 @@ def _ga_designs(fs, op, p, repeats: int) -> None:
         eom.integrate = timed
         try:
             t = time.thread_time()
-            for x in xs:
-                fs.evaluate_design(x, p)
+            for p, xs in runs:
+                for x in xs:
+                    fs.evaluate_design(x, p, frame=False)
             dt = time.thread_time() - t
         finally:
             eom.integrate = integrate
         if dt < best:
             best, share = dt, kernel[0]
-    n = len(xs)
+    return best, share, sum(len(xs) for _, xs in runs)
+
+
+def _ga_designs(fs, op, p, repeats: int) -> None:
+    """``evaluate_design`` over the designs of ``size msl``'s own GA, and its kernel share."""
+    xs = _designs(fs, p, op.GAOptions(**p.ga, progress=False))
+    best, share, n = _kernel_share(fs, [(p, xs)], repeats)
     print(f"size msl's GA designs ({n}): evaluate_design best {best / n * 1e3:.3f} ms "
           f"({n / best:.0f} evaluations/s), of which the kernel calls {share / n * 1e3:.3f} ms "
           f"({share / best:.0%}; timed in the same pass), Python around them "
           f"{(best - share) / n * 1e3:.3f} ms")
+
+
+#: ``aeroshell study paper-trades``: its target (s on two cores) and its evaluations (81 cases,
+#: each the best of three 24 x 15 GA runs: 87 480, as its results' n_evaluations sum).
+TRADES_TARGET_S = 60.0
+TRADES_CORES = 2
+
+
+def _trade_designs(fs, every: int, repeats: int) -> None:
+    """The same over one GA run (the case's first seed) of every ``every``-th case of the
+    built-in ``paper-trades`` study, and what that gives the whole study on two cores: its
+    wall at perfect worker efficiency and the kernel calls' alone, against the 60 s target."""
+    from aeroshell.studies import sizing_cases
+    from aeroshell.studies import study as st
+
+    s = st.load("paper-trades")
+    cases = st.expand(s)
+    runs, n_study = [], 0
+    for case in cases:
+        settings = dict(case.settings)
+        n_study += int(settings.pop("restarts", 1)) * int(settings["population"]) * int(
+            settings["generations"])
+    for case in cases[::every]:
+        settings = dict(case.settings)
+        settings.pop("restarts", None)
+        p = sizing_cases.problem(settings)
+        runs.append((p, _designs(fs, p, sizing_cases.ga_options(p, case.seed))))
+    best, share, n = _kernel_share(fs, runs, repeats)
+    per, kern = best / n, share / n
+    budget = TRADES_TARGET_S * TRADES_CORES / n_study
+    print(f"paper-trades, {len(runs)} of its {len(cases)} cases (every {every}th, one GA "
+          f"each, {n} designs): evaluate_design best {per * 1e3:.3f} ms, of which the kernel "
+          f"calls {kern * 1e3:.3f} ms ({share / best:.0%}), Python around them "
+          f"{(per - kern) * 1e3:.3f} ms")
+    left = (f"{(budget - kern) * 1e3:.3f} ms of it for the Python "
+            f"({(budget - kern) / (per - kern):.0%} of today's)" if budget > kern else
+            "less than the kernel calls alone take")
+    print(f"  the whole study ({n_study} evaluations) on {TRADES_CORES} cores at perfect "
+          f"efficiency: {n_study * per / TRADES_CORES:.0f} s; the kernel calls alone "
+          f"{n_study * kern / TRADES_CORES:.0f} s; the {TRADES_TARGET_S:.0f} s target leaves "
+          f"{budget * 1e3:.3f} ms an evaluation, {left}")
 
 
 if __name__ == "__main__":
