@@ -14,7 +14,10 @@ measured clock (the evaluation is one serial chain: the clock is its roof). Then
 designs that ``aeroshell size msl``'s GA (24 x 15, seed 1) evaluates, which fly further than
 random ones (to touchdown, with the descent's thrust iteration): ``evaluate_design`` over them
 and the part of it spent in the kernel calls (``eom.integrate``, numba's dispatch included),
-the rest being Python around the kernel. Then the same over one GA run of every
+the rest being Python around the kernel; and those designs' entry segments (each flight's
+first kernel call) flown one call each and as one ``integrate_batch`` call on one and two
+threads, with their final states compared bit for bit (the population as a batch). Then the
+same over one GA run of every
 ``--trade-every``-th case of ``paper-trades`` (9 of its 81), and what it gives the whole study
 (87 480 evaluations) on two cores: its wall at perfect efficiency, the kernel calls' alone,
 and what the 60 s target leaves the Python. Then the wall
@@ -195,6 +198,79 @@ def _ga_designs(fs, op, p, repeats: int) -> None:
           f"({n / best:.0f} evaluations/s), of which the kernel calls {share / n * 1e3:.3f} ms "
           f"({share / best:.0%}; timed in the same pass), Python around them "
           f"{(best - share) / n * 1e3:.3f} ms")
+    _batch_population(fs, p, xs, repeats)
+
+
+def _batch_population(fs, p, xs, repeats: int) -> None:
+    """The entry segments of ``xs`` (one flight's first kernel call each, caught on its way to
+    ``eom.integrate``) flown one call each, as the evaluations fly them, and as one
+    :func:`aeroshell.trajectory.eom_batch.integrate_batch` call on one and on two threads; no
+    history either way (the batch keeps none). The issue's "the population flown as a batch
+    where that is faster"."""
+    import numba
+    import numpy as np
+    from aeroshell.trajectory import eom
+    from aeroshell.trajectory.eom_batch import integrate_batch
+
+    calls = []
+    integrate = eom.integrate
+
+    def first(*args):
+        if len(calls) == n_seen[0]:
+            calls.append(args)
+        return integrate(*args)
+
+    n_seen = [0]
+    eom.integrate = first
+    try:
+        for x in xs:
+            fs.evaluate_design(x, p, frame=False)
+            n_seen[0] = len(calls)
+    finally:
+        eom.integrate = integrate
+    shared = calls[0][1:4] + calls[0][5:18] + calls[0][19:26]
+    same = [c for c in calls if len(c[18]) == len(calls[0][18]) and all(
+        np.array_equal(a, b) for a, b in zip(c[1:4] + c[5:18] + c[19:26], shared, strict=True))]
+    y0s = np.array([c[0] for c in same])
+    ps = np.array([c[4] for c in same])
+    banks = np.array([c[18] for c in same])
+    t0, t_end, dt = shared[0], shared[1], shared[2]
+    tables, heat, events = shared[3:16], shared[16:19], shared[19:23]
+
+    def one_by_one():
+        ends = np.empty((len(same), eom.NY))
+        out, stats = np.empty((2, eom.NOUT)), np.empty(eom.NSTATS)
+        for k in range(len(same)):
+            ev_y = np.full((events[0].size, eom.NY + 1), np.nan)
+            integrate(y0s[k], t0, t_end, dt, ps[k], *tables, banks[k], *heat, *events, ev_y,
+                      out, 1 << 60, stats, ends[k])
+        return ends
+
+    def batch():
+        return integrate_batch(y0s, t0, t_end, dt, ps, *tables, banks, *heat, *events)[0]
+
+    ref = one_by_one()
+    times = {"one call each": [], "batch, 1 thread": [], "batch, 2 threads": []}
+    threads = numba.get_num_threads()
+    ok = True
+    try:
+        for _ in range(repeats):
+            for name in times:
+                if name.startswith("batch"):
+                    numba.set_num_threads(min(int(name[7]), threads))
+                fn = one_by_one if name == "one call each" else batch
+                t = time.perf_counter()
+                got = fn()
+                times[name].append((time.perf_counter() - t) / len(same))
+                ok &= bool(np.array_equal(got, ref))
+    finally:
+        numba.set_num_threads(threads)
+    base = min(times["one call each"])
+    print(f"the population as a batch: the entry segments of {len(same)} of size msl's GA "
+          f"designs (no history), wall per design, best of {repeats}; the same final states "
+          f"bit for bit: {ok}")
+    for name, ts in times.items():
+        print(f"  {name:<18s} {min(ts) * 1e6:8.1f} us  ({base / min(ts):.2f} x one call each)")
 
 
 #: ``aeroshell study paper-trades``: its target (s on two cores) and its evaluations (81 cases,
