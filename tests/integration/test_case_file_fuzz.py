@@ -198,6 +198,11 @@ def test_every_leaf_is_mutated():
 
 
 @pytest.mark.slow
-def test_every_mutation_of_every_leaf_keeps_the_promise(tmp_path_factory, monkeypatch, capsys):
-    for t in TRIPLES:
-        _check(_fresh(tmp_path_factory, monkeypatch), capsys, *t)
+def test_every_mutation_of_every_leaf_keeps_the_promise(tmp_path, monkeypatch, capsys):
+    # each triple in an empty folder of its own, made directly: pytest's numbered folders
+    # (tmp_path_factory.mktemp) list their parent to number the next, 8.7 s for 4221
+    for k, t in enumerate(TRIPLES):
+        tmp = tmp_path / f"t{k}"
+        tmp.mkdir()
+        monkeypatch.chdir(tmp)
+        _check(tmp, capsys, *t)
