@@ -15,37 +15,56 @@ BLUNT, SLENDER = "sphere_cone_10m", "ellipsled_10x30"
 IADS = ("iad20", "iad30", "iad50")
 
 
-def _ok(frame):
+def _ok_mask(frame):
+    """The rows of :func:`_ok` as a boolean Series (None: the frame has no such rows)."""
     if "feasible" not in frame or "payload_t" not in frame:
-        return frame.iloc[0:0]
-    f = frame[(frame["status"] == "ok")]
-    return f[f["feasible"].astype(bool) & (f["payload_t"] > 0)]
+        return None
+    return (frame["status"] == "ok") & frame["feasible"].astype(bool) & (frame["payload_t"] > 0)
+
+
+def _ok(frame):
+    mask = _ok_mask(frame)
+    return frame.iloc[0:0] if mask is None else frame[mask]
 
 
 #: Settings that make a case something other than a plain trade-study case.
 _NOT_TRADES = ("scale", "fpa_offset_deg", "case_label", "perturb", "sample")
 
 
-def _trades(frame):
-    """The plain trade cases (not scaled, perturbed, FPA-moved or single cases)."""
+def _trades_mask(frame):
+    """The rows of :func:`_trades` as a boolean Series; None without the trade columns. The
+    conditions are combined before any row is taken: a results frame has ~100 columns, and
+    each selection copies them all."""
     need = {"vehicle", "entry_velocity_kms", "decelerator", "entry_mass_t"}
     if not need <= set(frame.columns):
         return None
-    f = _ok(frame)
+    mask = _ok_mask(frame)
+    if mask is None:
+        import pandas as pd
+
+        return pd.Series(False, index=frame.index)  # no row
     for col in _NOT_TRADES:
-        if col in f:
-            f = f[f[col].isna()]
-    return f
+        if col in frame:
+            mask &= frame[col].isna()
+    return mask
+
+
+def _trades(frame):
+    """The plain trade cases (not scaled, perturbed, FPA-moved or single cases)."""
+    mask = _trades_mask(frame)
+    return None if mask is None else frame[mask]
 
 
 def best(frame, vehicle: str, v: float, decelerators=None):
     """Best feasible payload per entry mass (t): ``{mass_t: (payload_t, fraction, dec)}``."""
-    f = _trades(frame)
-    if f is None:
+    mask = _trades_mask(frame)
+    if mask is None:
         return {}
-    f = f[(f["vehicle"] == vehicle) & (f["entry_velocity_kms"] == v)]
+    mask = mask & (frame["vehicle"] == vehicle) & (frame["entry_velocity_kms"] == v)
     if decelerators is not None:
-        f = f[f["decelerator"].isin(decelerators)]
+        mask &= frame["decelerator"].isin(decelerators)
+    # the rows and only the four columns read below
+    f = frame.loc[mask, ["entry_mass_t", "payload_t", "payload_fraction", "decelerator"]]
     out = {}
     for m, g in f.groupby("entry_mass_t"):
         r = g.loc[g["payload_t"].idxmax()]

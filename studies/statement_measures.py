@@ -26,11 +26,11 @@ def _solutions(frame, vehicle, v, decelerators=None):
 
 
 def _row(frame, vehicle, v, dec, mass):
-    f = hl._trades(frame)
-    if f is None:
+    mask = hl._trades_mask(frame)
+    if mask is None:
         return None
-    f = f[(f["vehicle"] == vehicle) & (f["entry_velocity_kms"] == v)
-          & (f["decelerator"] == dec) & (f["entry_mass_t"] == mass)]
+    f = frame[mask & (frame["vehicle"] == vehicle) & (frame["entry_velocity_kms"] == v)
+              & (frame["decelerator"] == dec) & (frame["entry_mass_t"] == mass)]
     return None if f.empty else f.iloc[0]
 
 
