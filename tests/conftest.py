@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import signal
+import sys
 import warnings
 
 import pytest
@@ -45,6 +46,11 @@ def pytest_addoption(parser):
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: end-to-end test of many seconds (--run-slow)")
     _write_bytecode()
+    # pytest's rewritten test modules cached too: under PYTHONDONTWRITEBYTECODE=1 pytest reads
+    # its cache (__pycache__/*-pytest-*.pyc) but never writes it, so every run (and every
+    # xdist process) parsed and rewrote the asserts of all ~240 test modules again, ~4 s of
+    # the collection. This process only: the commands the tests start keep the setting.
+    sys.dont_write_bytecode = False
 
 
 def _write_bytecode() -> None:
