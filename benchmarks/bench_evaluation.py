@@ -214,23 +214,28 @@ def _batch_population(fs, p, xs, repeats: int) -> None:
 
     calls = []
     integrate = eom.integrate
+    want = [False]  # the next kernel call is an evaluation's first
 
     def first(*args):
-        if len(calls) == n_seen[0]:
+        if want[0]:
             calls.append(args)
+            want[0] = False
         return integrate(*args)
 
-    n_seen = [0]
     eom.integrate = first
     try:
         for x in xs:
+            want[0] = True
             fs.evaluate_design(x, p, frame=False)
-            n_seen[0] = len(calls)
     finally:
         eom.integrate = integrate
-    shared = calls[0][1:4] + calls[0][5:18] + calls[0][19:26]
+
+    def common(c):  # what a batch shares: t0, t_end, dt, the tables and the events
+        return c[1:4] + c[5:18] + c[19:26]
+
+    shared = common(calls[0])
     same = [c for c in calls if len(c[18]) == len(calls[0][18]) and all(
-        np.array_equal(a, b) for a, b in zip(c[1:4] + c[5:18] + c[19:26], shared, strict=True))]
+        np.array_equal(a, b) for a, b in zip(common(c), shared, strict=True))]
     y0s = np.array([c[0] for c in same])
     ps = np.array([c[4] for c in same])
     banks = np.array([c[18] for c in same])
@@ -250,15 +255,15 @@ def _batch_population(fs, p, xs, repeats: int) -> None:
         return integrate_batch(y0s, t0, t_end, dt, ps, *tables, banks, *heat, *events)[0]
 
     ref = one_by_one()
-    times = {"one call each": [], "batch, 1 thread": [], "batch, 2 threads": []}
     threads = numba.get_num_threads()
+    runs = {"one call each": (one_by_one, threads), "batch, 1 thread": (batch, 1),
+            "batch, 2 threads": (batch, min(2, threads))}
+    times = {name: [] for name in runs}
     ok = True
     try:
         for _ in range(repeats):
-            for name in times:
-                if name.startswith("batch"):
-                    numba.set_num_threads(min(int(name[7]), threads))
-                fn = one_by_one if name == "one call each" else batch
+            for name, (fn, n_threads) in runs.items():
+                numba.set_num_threads(n_threads)
                 t = time.perf_counter()
                 got = fn()
                 times[name].append((time.perf_counter() - t) / len(same))

@@ -16,15 +16,16 @@ IADS = ("iad20", "iad30", "iad50")
 
 
 def _ok_mask(frame):
-    """The rows of :func:`_ok` as a boolean Series (None: the frame has no such rows)."""
+    """The rows of :func:`_ok` as a boolean Series (none without the outcome columns)."""
     if "feasible" not in frame or "payload_t" not in frame:
-        return None
+        import pandas as pd
+
+        return pd.Series(False, index=frame.index)
     return (frame["status"] == "ok") & frame["feasible"].astype(bool) & (frame["payload_t"] > 0)
 
 
 def _ok(frame):
-    mask = _ok_mask(frame)
-    return frame.iloc[0:0] if mask is None else frame[mask]
+    return frame[_ok_mask(frame)]
 
 
 #: Settings that make a case something other than a plain trade-study case.
@@ -39,10 +40,6 @@ def _trades_mask(frame):
     if not need <= set(frame.columns):
         return None
     mask = _ok_mask(frame)
-    if mask is None:
-        import pandas as pd
-
-        return pd.Series(False, index=frame.index)  # no row
     for col in _NOT_TRADES:
         if col in frame:
             mask &= frame[col].isna()
