@@ -89,6 +89,14 @@ def test_time_above_is_the_array_form_bit_for_bit_and_the_half_sine():
     for n in (2, 7, 8, 9, 128, 129, 700):
         got = cs.time_above(t[:n], g[:n], levels)
         assert np.array_equal(got, _time_above_arrays(t[:n], g[:n], levels)), n
+    # plateaus, samples exactly on a level and repeated times (a step's zero duration): the
+    # kernel's branch-free selects and its one division for both crossings, bit for bit
+    tq = np.repeat(t[:350], 2)
+    gq = np.round(np.repeat(g[:350], 2) * 2.0) / 2.0
+    lq = np.unique(np.concatenate([np.linspace(0.0, gq.max(), 41), gq[:50]]))
+    for n in (2, 3, 16, 129, 700):
+        assert np.array_equal(cs.time_above(tq[:n], gq[:n], lq),
+                              _time_above_arrays(tq[:n], gq[:n], lq)), n
     # g = A sin(pi t / T) spends T (1 - 2 asin(L / A) / pi) above L; linear between samples:
     # the error falls as the square of the sample spacing
     A, T, L = 8.0, 120.0, np.array([1.0, 4.0, 7.5])
