@@ -156,6 +156,14 @@ def main(argv=None) -> int:
     ap.add_argument("--serial-study", metavar="FOLDER", help=argparse.SUPPRESS)
     ap.add_argument("--serial-size", type=int, metavar="REPEATS", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
+    import importlib.util
+
+    if not a.no_dask and importlib.util.find_spec("distributed") is None:
+        # before a minute of the other runs, not after them
+        print("bench_workers: the Dask rows need dask.distributed (pip install "
+              "'aeroshell[dask]', or the test extras); --no-dask leaves them out",
+              file=sys.stderr)
+        return 2
     from aeroshell.sizing import executors as ex
 
     if a.serial_size:  # a child of _side_by_side: warm, then one GA per "run" line
