@@ -56,7 +56,15 @@ def _size_msl(workers: int):
     p = fs.load("msl")
     t = time.perf_counter()
     r = fs.size_case(p, op.GAOptions(progress=False, workers=workers, **p.ga))
-    return time.perf_counter() - t, float(r.ledger.payload)
+    w = time.perf_counter() - t
+    # serial: the GA's seconds outside its evaluations (pymoo's generation step, the
+    # wrapper), which two workers cannot share
+    _SERIAL_PART.append((r.optimum.wall_time - r.optimum.evaluation_time, r.optimum.wall_time)
+                        if workers == 1 else None)
+    return w, float(r.ledger.payload)
+
+
+_SERIAL_PART: list = []
 
 
 def _study(n: int, population: int, generations: int):
@@ -200,6 +208,13 @@ def main(argv=None) -> int:
     base = min(walls["serial"])
     for name, ws in walls.items():
         print(_line(name, ws, base))
+    parts = [x for x in _SERIAL_PART[1:] if x is not None]  # the first warmed this process
+    out_s = statistics.median(o for o, _ in parts)
+    frac = statistics.median(o / w for o, w in parts)
+    print(f"the serial GA outside its evaluations (pymoo's generation step, the wrapper): "
+          f"{out_s * 1e3:.0f} ms, {frac:.0%} of it (median of {len(parts)}): two workers with "
+          f"free communication reach 1 / ({frac:.2f} + {1 - frac:.2f} / 2) = "
+          f"{1 / (frac + (1 - frac) / 2):.2f} x at most")
     # the ceiling: two serial GAs side by side in fresh processes against one alone (the same
     # work, no executor, no generation step shared): what two cores give here at best
     ceil = _side_by_side(4 * a.repeats)
