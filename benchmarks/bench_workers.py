@@ -30,7 +30,9 @@ In one process, with the CPU named (:mod:`machine`):
   ``--study-repeats`` runs of each in turn: the cases' best and median wall, speed-up and
   efficiency, then the whole first run's with all its start-up, the pool's or cluster's own
   start included (later runs find the pool warm:
-  it is warmed once per study, :meth:`aeroshell.sizing.executors.JoblibExecutor.warm`).
+  it is warmed once per study, :meth:`aeroshell.sizing.executors.JoblibExecutor.warm`);
+  the host's two-core ceiling (as for ``size msl``) measured again after the study runs, and
+  the study's speed-ups as fractions of it.
 
 The two cores are the machine's only ones: anything else running on it lowers the two-worker
 figures (the load average is printed).
@@ -262,6 +264,15 @@ def main(argv=None) -> int:
         w, st, busy, _ = min(runs_, key=lambda x: x[0] - x[1])
         print(_line(name, [x[0] - x[1] for x in runs_], base) + f" {busy:8.2f} "
               f"{busy / (w - st) / (1 if name == 'serial' else 2):10.2f}")
+    # the host's ceiling again, now: it moves with the host's state over a run of minutes
+    ceil2 = _side_by_side(4 * a.repeats)
+    fractions = ", ".join(
+        f"{name.split(',')[0]} {base / min(x[0] - x[1] for x in runs_):.2f} x is "
+        f"{base / min(x[0] - x[1] for x in runs_) / statistics.median(ceil2):.2f} of it"
+        for name, runs_ in res.items() if name != "serial")
+    print(f"the host's two-core ceiling measured again after the study (as above, "
+          f"{len(ceil2)} rounds): {statistics.median(ceil2):.2f} x (rounds "
+          f"{min(ceil2):.2f}-{max(ceil2):.2f}); {fractions}")
     print("the whole first run, start-up included (the serial process's imports and vehicle; "
           "the pool's or cluster's start above and the study's warm-up): later runs find the "
           "workers warm")
