@@ -1,0 +1,212 @@
+"""What the trajectory's fixed step costs ``paper-trades``, and what a coarser one would change
+(issue 20: "paper-trades < 60 s on 2 cores, with identical optima").
+
+    python benchmarks/paper_trades_step.py [--dt 0.2 0.4] [--every 9] [--rounds 2] [--csv PATH]
+
+The paper's case files fly RK4 at a fixed 0.2 s (``dt`` in ``studies/cases/paper_*.toml``; the
+gravity turn's own default is 0.2 s too), and the steps are most of an evaluation's kernel
+time, which alone is about the 60 s (``bench_evaluation.py``). For each step of ``--dt``
+(seconds, given to the flight and to its gravity turn), in one process with the CPU named:
+
+1. **the step's own effect on the answer**: every stored optimum of the CSV (default
+   ``docs/studies_results/paper-trades.csv``) flown and sized again at its stored design, no
+   GA. The payload's largest and median change from the stored one (kg, and as a fraction of
+   the entry mass), the cases whose change exceeds 0.1 % of the entry mass, and feasibility
+   flips. At the case files' 0.2 s this is the reproduction check (0 kg, none).
+2. **the step's cost and its effect through the GA**: one GA run (the case's own seed) of
+   every ``--every``-th case (9 of the 81 by default) at each step. The cost on the same
+   designs at every step (those the first step's GA runs evaluated, flown at each step,
+   ``--rounds`` rounds with the steps in turn, the best of each): the thread CPU a design,
+   its speed against the first step's and the whole study's wall at perfect efficiency on
+   two cores (its 87 480 evaluations: three restarts of 24 x 15 per case). Then each
+   optimum's payload against the first step's, as a fraction of the entry mass. A GA
+   compares payloads, so a change in the last bits can send it down another path and land
+   it like another seed (docs/studies.md, "Reproduction test": seeds spread by up to 3 %):
+   this column says how far the optima move, not how wrong either is.
+
+It changes no file: the steps are set on the loaded problems. The shipped study keeps 0.2 s
+(its results are the stored ones); this benchmark measures the trade a coarser step would make.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import machine  # noqa: E402  (benchmarks/machine.py)
+
+TARGET_S, CORES = 60.0, 2
+BASE_DT = 0.2  # s: the case files' step, the stored results'
+
+
+def with_step(problem, dt: float):
+    """``problem`` flown at ``dt`` (s) in every phase: the flight's step and the gravity
+    turn's; the problem itself at :data:`BASE_DT` (bit for bit the stored results)."""
+    if dt == BASE_DT and problem.flight.dt == BASE_DT:
+        return problem
+    fl = problem.flight
+    desc = fl.descent if fl.descent is None else dataclasses.replace(fl.descent, dt=dt)
+    return dataclasses.replace(problem, flight=dataclasses.replace(fl, dt=dt, descent=desc))
+
+
+def _stored(csv: Path):
+    """``(case, row, design)`` per stored row of the CSV (the study's case, its x)."""
+    import pandas as pd
+    from aeroshell.studies import study
+
+    frame = pd.read_csv(csv)
+    cases = {c.case_id: c for c in study.expand(study.load("paper-trades"))}
+    for _, r in frame.iterrows():
+        design = {c[2:]: float(r[c]) for c in frame.columns
+                  if c.startswith("x_") and r[c] == r[c]}
+        yield cases[r["case_id"]], r, design
+
+
+def _fly_stored(problems: dict, rows, dt: float) -> list[tuple]:
+    """``(case_id, payload kg, feasible, entry mass kg, stored payload, stored feasible)`` of
+    each stored design flown at ``dt``."""
+    import numpy as np
+    from aeroshell.sizing import flight_sizing as fs
+
+    out = []
+    for case, r, design in rows:
+        p = with_step(problems[case.case_id], dt)
+        x = np.array([design[v.name] for v in p.variables])
+        e = fs.evaluate_design(x, p, keep=True, frame=False)
+        pay = float(e.info["ledger"].payload)
+        ok = all(c.satisfied for c in e.constraints) and pay > 0
+        out.append((case.case_id, pay, ok, float(e.info["ledger"].config.entry_mass),
+                    float(r["payload"]), bool(r["feasible"])))
+    return out
+
+
+def _ga(problems: dict, cases, dt: float, designs: list | None = None) -> dict:
+    """One GA run per case at ``dt``: ``{case_id: (payload kg, feasible, entry mass kg)}``;
+    the designs each GA evaluates appended to ``designs`` as ``(problem, [x, ...])``."""
+    from aeroshell.sizing import flight_sizing as fs
+    from aeroshell.studies import sizing_cases
+
+    got = {}
+    orig = fs.evaluate_design
+    for case in cases:
+        p = with_step(problems[case.case_id], dt)
+        xs: list = []
+
+        def spy(x, problem, keep=False, xs=xs, **kw):
+            if not keep:  # the GA's designs, not the optimum flown again with its history
+                xs.append(x)
+            return orig(x, problem, keep, **kw)
+
+        fs.evaluate_design = spy
+        try:
+            r = fs.size_case(p, sizing_cases.ga_options(p, case.seed), frame=False)
+        finally:
+            fs.evaluate_design = orig
+        if designs is not None:
+            designs.append((case.case_id, xs))
+        feas = r.optimum.feasible and r.ledger.payload > 0
+        got[case.case_id] = (float(r.ledger.payload), bool(feas), float(p.flight.mass))
+    return got
+
+
+def _cpu(problems: dict, designs: list, dt: float) -> tuple[float, int]:
+    """Thread CPU (s) of ``evaluate_design`` over ``designs`` flown at ``dt``, and how many
+    failed (an error the GA records as a failed design, e.g. a flight that diverged)."""
+    from aeroshell.sizing import flight_sizing as fs
+
+    runs = [(with_step(problems[cid], dt), xs) for cid, xs in designs]
+    failed = 0
+    t = time.thread_time()
+    for p, xs in runs:
+        for x in xs:
+            try:
+                fs.evaluate_design(x, p, frame=False)
+            except (ValueError, ArithmeticError, RuntimeError):
+                failed += 1
+    return time.thread_time() - t, failed
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dt", type=float, nargs="+", default=[BASE_DT, 0.4],
+                    help="steps to compare (s; the first is the GA's reference)")
+    ap.add_argument("--every", type=int, default=9, help="every N-th case, one GA each")
+    ap.add_argument("--rounds", type=int, default=2, help="GA rounds, the steps in turn")
+    ap.add_argument("--csv", type=Path,
+                    default=ROOT / "docs" / "studies_results" / "paper-trades.csv")
+    a = ap.parse_args(argv)
+    bad = [d for d in a.dt if not (math.isfinite(d) and 1e-3 <= d <= 5.0)]
+    if bad or a.every < 1 or a.rounds < 1:
+        print(f"paper_trades_step: --dt must be in [0.001, 5] s (got {bad}), --every and "
+              f"--rounds >= 1", file=sys.stderr)
+        return 2
+    from aeroshell.studies import sizing_cases
+    from aeroshell.studies import study as st
+
+    print(machine.describe())
+    cases = st.expand(st.load("paper-trades"))
+    n_study = sum(int(c.settings.get("restarts", 1)) * int(c.settings["population"])
+                  * int(c.settings["generations"]) for c in cases)
+    problems = {}
+    for c in cases:
+        s = dict(c.settings)
+        s.pop("restarts", None)
+        problems[c.case_id] = sizing_cases.problem(s)
+    rows = list(_stored(a.csv))
+
+    print(f"\n1. the {len(rows)} stored optima flown again at their designs (no GA), "
+          f"against the stored payloads")
+    print(f"{'dt s':>6s} {'largest kg':>11s} {'median kg':>10s} {'largest of m0':>14s} "
+          f"{'> 0.1 % of m0':>14s} {'flips':>6s}")
+    for dt in a.dt:
+        res = _fly_stored(problems, rows, dt)
+        d = [abs(p - ps) for _, p, _, _, ps, _ in res]
+        rel = [abs(p - ps) / m0 for _, p, _, m0, ps, _ in res]
+        flips = sum(ok != oks for _, _, ok, _, _, oks in res)
+        print(f"{dt:6.3g} {max(d):11.2f} {statistics.median(d):10.3f} {max(rel):14.1e} "
+              f"{sum(r > 1e-3 for r in rel):14d} {flips:6d}")
+
+    sub = cases[::a.every]
+    print(f"\n2. one GA run of every {a.every}th case ({len(sub)} of {len(cases)}); the whole "
+          f"study: {n_study} evaluations on {CORES} cores at perfect efficiency")
+    designs: list = []
+    optima = {a.dt[0]: _ga(problems, sub, a.dt[0], designs)}
+    for dt in a.dt[1:]:
+        optima[dt] = _ga(problems, sub, dt)
+    n = sum(len(xs) for _, xs in designs)
+    cpu: dict = {}
+    failed: dict = {}
+    for _ in range(a.rounds):  # the steps in turn, so that the host's drift hits each alike
+        for dt in a.dt:
+            c, failed[dt] = _cpu(problems, designs, dt)
+            cpu[dt] = min(cpu.get(dt, math.inf), c)
+    print(f"{'dt s':>6s} {'ms a design':>12s} {'x speed':>8s} {'study s':>8s} {'< 60 s':>7s} "
+          f"{'failed':>7s} {'largest move':>13s} {'median move':>12s} {'flips':>6s}")
+    ref = optima[a.dt[0]]
+    for dt in a.dt:
+        per = cpu[dt] / n
+        got = optima[dt]
+        moves = [abs(got[k][0] - ref[k][0]) / ref[k][2] for k in got]
+        flips = sum(got[k][1] != ref[k][1] for k in got)
+        study_s = n_study * per / CORES
+        print(f"{dt:6.3g} {per * 1e3:12.3f} {cpu[a.dt[0]] / cpu[dt]:8.2f} {study_s:8.0f} "
+              f"{'yes' if study_s < TARGET_S else 'no':>7s} {failed[dt]:7d} {max(moves):12.2%} "
+              f"{statistics.median(moves):11.2%} {flips:6d}")
+    print(f"ms a design: evaluate_design over the {n} designs the first step's GA runs "
+          f"evaluated, flown at each step (thread CPU, best of {a.rounds} rounds in turn; "
+          "failed: designs whose evaluation raised, which the GA records as failed); "
+          "the move: |the GA optimum's payload - the first step's| / the entry mass, per case "
+          "(a path the last bits can change: docs/studies.md, seeds spread up to 3 % of the "
+          "payload)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
