@@ -1,12 +1,14 @@
 """What the trajectory's fixed step costs ``paper-trades``, and what a coarser one would change
 (issue 20: "paper-trades < 60 s on 2 cores, with identical optima").
 
-    python benchmarks/paper_trades_step.py [--dt 0.2 0.4] [--every 9] [--rounds 2] [--csv PATH]
+    python benchmarks/paper_trades_step.py [--dt 0.2 0.4] [--every 9] [--rounds 2]
+                                           [--study DT [--workers 2]] [--csv PATH]
 
 The paper's case files fly RK4 at a fixed 0.2 s (``dt`` in ``studies/cases/paper_*.toml``; the
 gravity turn's own default is 0.2 s too), and the steps are most of an evaluation's kernel
 time, which alone is about the 60 s (``bench_evaluation.py``). For each step of ``--dt``
-(seconds, given to the flight and to its gravity turn), in one process with the CPU named:
+(seconds: the study setting ``dt_s``, given to the flight and to its gravity turn), in one
+process with the CPU named:
 
 1. **the step's own effect on the answer**: every stored optimum of the CSV (default
    ``docs/studies_results/paper-trades.csv``) flown and sized again at its stored design, no
@@ -23,8 +25,11 @@ time, which alone is about the 60 s (``bench_evaluation.py``). For each step of 
    compares payloads, so a change in the last bits can send it down another path and land
    it like another seed (docs/studies.md, "Reproduction test": seeds spread by up to 3 %):
    this column says how far the optima move, not how wrong either is.
+3. with ``--study DT``: the whole study at that step (the study setting ``dt_s``) on
+   ``--workers`` loky workers from an empty temporary folder, its wall as ``aeroshell
+   study`` would take it, and every optimum against the stored one.
 
-It changes no file: the steps are set on the loaded problems. The shipped study keeps 0.2 s
+It changes no file: the steps are the study setting ``dt_s``. The shipped study keeps 0.2 s
 (its results are the stored ones); this benchmark measures the trade a coarser step would make.
 """
 
@@ -46,14 +51,20 @@ TARGET_S, CORES = 60.0, 2
 BASE_DT = 0.2  # s: the case files' step, the stored results'
 
 
-def with_step(problem, dt: float):
-    """``problem`` flown at ``dt`` (s) in every phase: the flight's step and the gravity
-    turn's; the problem itself at :data:`BASE_DT` (bit for bit the stored results)."""
-    if dt == BASE_DT and problem.flight.dt == BASE_DT:
-        return problem
-    fl = problem.flight
-    desc = fl.descent if fl.descent is None else dataclasses.replace(fl.descent, dt=dt)
-    return dataclasses.replace(problem, flight=dataclasses.replace(fl, dt=dt, descent=desc))
+def problems_at(cases, dt: float) -> dict:
+    """Every case's problem flown at ``dt`` (s): the study setting ``dt_s``, the flight's and
+    the gravity turn's step (:func:`aeroshell.studies.sizing_cases.problem`); at
+    :data:`BASE_DT` the case files' own problem (bit for bit the stored results)."""
+    from aeroshell.studies import sizing_cases
+
+    out = {}
+    for c in cases:
+        s = dict(c.settings)
+        s.pop("restarts", None)
+        if dt != BASE_DT:
+            s["dt_s"] = dt
+        out[c.case_id] = sizing_cases.problem(s)
+    return out
 
 
 def _stored(csv: Path):
@@ -77,7 +88,7 @@ def _fly_stored(problems: dict, rows, dt: float) -> list[tuple]:
 
     out = []
     for case, r, design in rows:
-        p = with_step(problems[case.case_id], dt)
+        p = problems[dt][case.case_id]
         x = np.array([design[v.name] for v in p.variables])
         e = fs.evaluate_design(x, p, keep=True, frame=False)
         pay = float(e.info["ledger"].payload)
@@ -96,7 +107,7 @@ def _ga(problems: dict, cases, dt: float, designs: list | None = None) -> dict:
     got = {}
     orig = fs.evaluate_design
     for case in cases:
-        p = with_step(problems[case.case_id], dt)
+        p = problems[dt][case.case_id]
         xs: list = []
 
         def spy(x, problem, keep=False, xs=xs, **kw):
@@ -121,7 +132,7 @@ def _cpu(problems: dict, designs: list, dt: float) -> tuple[float, int]:
     failed (an error the GA records as a failed design, e.g. a flight that diverged)."""
     from aeroshell.sizing import flight_sizing as fs
 
-    runs = [(with_step(problems[cid], dt), xs) for cid, xs in designs]
+    runs = [(problems[dt][cid], xs) for cid, xs in designs]
     failed = 0
     t = time.thread_time()
     for p, xs in runs:
@@ -133,32 +144,70 @@ def _cpu(problems: dict, designs: list, dt: float) -> tuple[float, int]:
     return time.thread_time() - t, failed
 
 
+def _study(dt: float, csv: Path, workers: int) -> None:
+    """The whole study at ``dt`` (the study setting ``dt_s``) on ``workers`` loky workers
+    from an empty folder: its wall, and every optimum against the stored CSV."""
+    import tempfile
+
+    import pandas as pd
+    from aeroshell.sizing import executors as ex
+    from aeroshell.studies import run as srun
+    from aeroshell.studies import study as st
+    from aeroshell.studies.store import Store
+
+    base = st.load("paper-trades")
+    study = dataclasses.replace(base, fixed={**base.fixed, "dt_s": dt})
+    stored = pd.read_csv(csv).set_index("case_id")
+    executor = ex.get("joblib", workers)
+    with tempfile.TemporaryDirectory(prefix="paper-trades-step-") as tmp:
+        t = time.perf_counter()
+        try:
+            summary = srun.run(study, Path(tmp), executor, progress=False)
+        finally:
+            executor.close()
+        wall = time.perf_counter() - t
+        with Store(Path(tmp), study.as_dict()) as store:
+            rows = store.rows()
+    moves, flips, secs = [], 0, 0.0
+    for r in rows:
+        res, ref = r["result"] or {}, stored.loc[r["case_id"]]
+        secs += float(r["seconds"])
+        m0 = 1e3 * float(ref["entry_mass_t"])
+        moves.append(abs(float(res.get("payload", math.nan)) - float(ref["payload"])) / m0)
+        flips += bool(res.get("feasible")) != bool(ref["feasible"])
+    print(f"\n3. the whole study at dt {dt:g} s (study setting dt_s) on {workers} loky workers "
+          f"from an empty folder: {wall:.1f} s wall ({summary.startup_seconds:.1f} s of it "
+          f"starting the workers; {secs:.1f} s of case time), {len(rows)} cases, "
+          f"{summary.failed} failed; against the stored optima: payload moves of the entry "
+          f"mass largest {max(moves):.2%}, median {statistics.median(moves):.2%}, "
+          f"{sum(m > 0.01 for m in moves)} above 1 %, {flips} feasibility flips")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dt", type=float, nargs="+", default=[BASE_DT, 0.4],
                     help="steps to compare (s; the first is the GA's reference)")
     ap.add_argument("--every", type=int, default=9, help="every N-th case, one GA each")
     ap.add_argument("--rounds", type=int, default=2, help="GA rounds, the steps in turn")
+    ap.add_argument("--study", type=float, metavar="DT",
+                    help="also run the whole study at this step (s) on --workers workers")
+    ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--csv", type=Path,
                     default=ROOT / "docs" / "studies_results" / "paper-trades.csv")
     a = ap.parse_args(argv)
-    bad = [d for d in a.dt if not (math.isfinite(d) and 1e-3 <= d <= 5.0)]
-    if bad or a.every < 1 or a.rounds < 1:
-        print(f"paper_trades_step: --dt must be in [0.001, 5] s (got {bad}), --every and "
-              f"--rounds >= 1", file=sys.stderr)
+    steps = a.dt + ([a.study] if a.study is not None else [])
+    bad = [d for d in steps if not (math.isfinite(d) and 1e-3 <= d <= 5.0)]
+    if bad or min(a.every, a.rounds, a.workers) < 1:
+        print(f"paper_trades_step: --dt and --study must be in [0.001, 5] s (got {bad}), "
+              f"--every, --rounds and --workers >= 1", file=sys.stderr)
         return 2
-    from aeroshell.studies import sizing_cases
     from aeroshell.studies import study as st
 
     print(machine.describe())
     cases = st.expand(st.load("paper-trades"))
     n_study = sum(int(c.settings.get("restarts", 1)) * int(c.settings["population"])
                   * int(c.settings["generations"]) for c in cases)
-    problems = {}
-    for c in cases:
-        s = dict(c.settings)
-        s.pop("restarts", None)
-        problems[c.case_id] = sizing_cases.problem(s)
+    problems = {dt: problems_at(cases, dt) for dt in a.dt}
     rows = list(_stored(a.csv))
 
     print(f"\n1. the {len(rows)} stored optima flown again at their designs (no GA), "
@@ -205,6 +254,8 @@ def main(argv=None) -> int:
           "the move: |the GA optimum's payload - the first step's| / the entry mass, per case "
           "(a path the last bits can change: docs/studies.md, seeds spread up to 3 % of the "
           "payload)")
+    if a.study is not None:
+        _study(a.study, a.csv, a.workers)
     return 0
 
 

@@ -71,6 +71,8 @@ SIZE = {
     # the landing site's elevation
     # (MOLA: Hellas ~ -8.2 km to Olympus Mons ~ +21.2 km) and the IAD mass reading
     "landing_elevation_m": Setting("number", -9.0e3, 22.0e3, unit="m"),
+    # the trajectory's fixed RK4 step, every phase (the case files' 0.2 s when not given)
+    "dt_s": Setting("number", 1.0e-3, 5.0, unit="s"),
     "iad_mass_model": Setting("choice", choices=("elements", "paper-implied")),
     "iad_mass_fraction": Setting("number", 0.0, 1.0, low_open=True, high_open=True),
     "restarts": Setting("integer", 1, 20),  # best of N GA runs (aeroshell.studies.evaluators.size)

@@ -42,6 +42,11 @@ landing_elevation_m
     The landing site's elevation above the MOLA areoid (m, -9000 to 22000), replacing the
     case's ``[flight.site] elevation_mola`` (the areoid is kept; docs/trajectory.md, "Where the
     ground is"). The trade cases' default is 0 m (aeroshell's choice, the paper is silent).
+dt_s
+    The trajectory's fixed RK4 step (s, 0.001 to 5), given to every phase: the flight's
+    ``dt`` and the gravity turn's (the paper's case files fly 0.2 s in both). For a step
+    convergence study; a GA's optima follow the last bits of its flights, so another step
+    lands the GA elsewhere (``benchmarks/paper_trades_step.py``).
 population, generations
     The GA's size (default the case's ``[optimisation]``).
 """
@@ -238,8 +243,13 @@ def problem(settings: dict):
     descent = flight.descent
     if descent is not None and tw != descent.tw_max:
         descent = dataclasses.replace(descent, tw_max=tw)
+    step = {}
+    if s.get("dt_s") is not None:
+        step["dt"] = validate.in_range("dt_s", s["dt_s"], 1.0e-3, 5.0, "s")
+        if descent is not None:
+            descent = dataclasses.replace(descent, dt=step["dt"])
     flight = dataclasses.replace(flight, mass=mass, entry=entry, decelerator=dec,
-                                 descent=descent)
+                                 descent=descent, **step)
 
     mult = dict(s.get("multipliers", {}))
     perturb = s.get("perturb", "nominal")

@@ -70,3 +70,31 @@ def test_study_setting_landing_elevation_moves_the_ground_not_the_areoid():
     np.testing.assert_array_equal(low.atmosphere.altitude, base.atmosphere.altitude)
     with pytest.raises(ValueError, match="landing_elevation_m"):
         sizing_cases.problem({"case": "msl", "landing_elevation_m": 40e3})
+
+
+def test_study_setting_dt_s_steps_every_phase_and_the_heat_load_converges():
+    """``dt_s`` is the step of every phase; at the case files' 0.2 s it is the case itself, bit
+    for bit; the heat load converges as the step shrinks (RK4, events located to 1e-6 s)."""
+    from aeroshell.studies import sizing_cases
+    from aeroshell.trajectory import fly as tfly
+
+    s = {"vehicle": "sphere_cone_10m", "entry_velocity_kms": 4.0, "decelerator": "iad30",
+         "entry_mass_t": 40}
+    base = sizing_cases.problem(s)
+    x = fs.centre(base)
+    x[0] = -12.0  # deg: a steep entry through the IAD's deployment to impact
+    assert (base.flight.dt, base.flight.descent.dt) == (0.2, 0.2)
+    same = sizing_cases.problem({**s, "dt_s": 0.2})
+    assert fs.evaluate_design(x, same).objective == fs.evaluate_design(x, base).objective
+    heat = {}
+    for dt in (0.4, 0.2, 0.1, 0.05):
+        p = sizing_cases.problem({**s, "dt_s": dt})
+        assert (p.flight.dt, p.flight.descent.dt) == (dt, dt)
+        f = tfly.fly(fs.apply(p.flight, p.variables, x), history=False)
+        assert [e["name"] for e in f.summary["events"]][:2] == ["mach_5", "iad_deploy"]
+        heat[dt] = f.summary["heat_load_heatshield"]
+    err = [abs(heat[dt] - heat[0.05]) for dt in (0.4, 0.2, 0.1)]
+    assert err[0] > err[1] > err[2] > 0.0, err
+    assert err[2] < 1e-7 * heat[0.05], err  # 0.1 s: within 0.1 ppm of the 0.05 s answer
+    with pytest.raises(ValueError, match="dt_s"):
+        sizing_cases.problem({**s, "dt_s": 0.0})
