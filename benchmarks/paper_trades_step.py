@@ -168,19 +168,23 @@ def _study(dt: float, csv: Path, workers: int) -> None:
         wall = time.perf_counter() - t
         with Store(Path(tmp), study.as_dict()) as store:
             rows = store.rows()
-    moves, flips, secs = [], 0, 0.0
+    moves, flips, secs, worst = [], 0, 0.0, None
     for r in rows:
         res, ref = r["result"] or {}, stored.loc[r["case_id"]]
         secs += float(r["seconds"])
         m0 = 1e3 * float(ref["entry_mass_t"])
-        moves.append(abs(float(res.get("payload", math.nan)) - float(ref["payload"])) / m0)
+        pay = float(res.get("payload", math.nan))
+        moves.append(abs(pay - float(ref["payload"])) / m0)
+        if worst is None or moves[-1] > worst[0]:
+            worst = (moves[-1], r["case_id"], pay, float(ref["payload"]))
         flips += bool(res.get("feasible")) != bool(ref["feasible"])
     print(f"\n3. the whole study at dt {dt:g} s (study setting dt_s) on {workers} loky workers "
           f"from an empty folder: {wall:.1f} s wall ({summary.startup_seconds:.1f} s of it "
           f"starting the workers; {secs:.1f} s of case time), {len(rows)} cases, "
           f"{summary.failed} failed; against the stored optima: payload moves of the entry "
           f"mass largest {max(moves):.2%}, median {statistics.median(moves):.2%}, "
-          f"{sum(m > 0.01 for m in moves)} above 1 %, {flips} feasibility flips")
+          f"{sum(m > 0.01 for m in moves)} above 1 %, {flips} feasibility flips; the largest "
+          f"{worst[1]}: {worst[2]:.1f} kg against the stored {worst[3]:.1f} kg")
 
 
 def main(argv=None) -> int:
