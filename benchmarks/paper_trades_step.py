@@ -67,19 +67,6 @@ def problems_at(cases, dt: float) -> dict:
     return out
 
 
-def _stored(csv: Path):
-    """``(case, row, design)`` per stored row of the CSV (the study's case, its x)."""
-    import pandas as pd
-    from aeroshell.studies import study
-
-    frame = pd.read_csv(csv)
-    cases = {c.case_id: c for c in study.expand(study.load("paper-trades"))}
-    for _, r in frame.iterrows():
-        design = {c[2:]: float(r[c]) for c in frame.columns
-                  if c.startswith("x_") and r[c] == r[c]}
-        yield cases[r["case_id"]], r, design
-
-
 def _fly_stored(problems: dict, rows, dt: float) -> list[tuple]:
     """``(case_id, payload kg, feasible, entry mass kg, stored payload, stored feasible)`` of
     each stored design flown at ``dt``."""
@@ -212,7 +199,10 @@ def main(argv=None) -> int:
     n_study = sum(int(c.settings.get("restarts", 1)) * int(c.settings["population"])
                   * int(c.settings["generations"]) for c in cases)
     problems = {dt: problems_at(cases, dt) for dt in a.dt}
-    rows = list(_stored(a.csv))
+    import pandas as pd
+    from paper_trades_seed_spread import stored_designs  # benchmarks/, on the path
+
+    rows = list(stored_designs(pd.read_csv(a.csv)))
 
     print(f"\n1. the {len(rows)} stored optima flown again at their designs (no GA), "
           f"against the stored payloads")
