@@ -113,7 +113,7 @@ def main(argv=None) -> int:
     print(f"columns against DataFrame: {df / col:.2f} x faster (best), "
           f"{med['DataFrame history'] / med['columns history']:.2f} x (median)")
 
-    _ga_designs(fs, op_mod(), p, a.repeats)
+    _size_msl_designs(fs, op_mod(), p, a.repeats)
     if a.trade_every:
         _trade_designs(fs, a.trade_every, max(1, a.repeats // 2))
 
@@ -142,9 +142,9 @@ def op_mod():
     return optimise
 
 
-def _designs(fs, p, options) -> list:
+def ga_designs(fs, p, options) -> tuple[list, object]:
     """The designs one GA run of ``p`` evaluates (the last, the optimum flown again with its
-    history, left out)."""
+    history, left out) and the run's ``SizeResult`` (also benchmarks/paper_trades_step.py)."""
     xs = []
     orig = fs.evaluate_design
 
@@ -154,10 +154,10 @@ def _designs(fs, p, options) -> list:
 
     fs.evaluate_design = spy
     try:
-        fs.size_case(p, options)
+        result = fs.size_case(p, options)
     finally:
         fs.evaluate_design = orig
-    return xs[:-1]
+    return xs[:-1], result
 
 
 def _kernel_share(fs, runs, repeats: int) -> tuple[float, float, int]:
@@ -192,9 +192,9 @@ def _kernel_share(fs, runs, repeats: int) -> tuple[float, float, int]:
     return best, share, sum(len(xs) for _, xs in runs)
 
 
-def _ga_designs(fs, op, p, repeats: int) -> None:
+def _size_msl_designs(fs, op, p, repeats: int) -> None:
     """``evaluate_design`` over the designs of ``size msl``'s own GA, and its kernel share."""
-    xs = _designs(fs, p, op.GAOptions(**p.ga, progress=False))
+    xs, _ = ga_designs(fs, p, op.GAOptions(**p.ga, progress=False))
     best, share, n = _kernel_share(fs, [(p, xs)], repeats)
     print(f"size msl's GA designs ({n}): evaluate_design best {best / n * 1e3:.3f} ms "
           f"({n / best:.0f} evaluations/s), of which the kernel calls {share / n * 1e3:.3f} ms "
@@ -304,7 +304,7 @@ def _trade_designs(fs, every: int, repeats: int) -> None:
         settings = dict(case.settings)
         settings.pop("restarts", None)
         p = sizing_cases.problem(settings)
-        runs.append((p, _designs(fs, p, sizing_cases.ga_options(p, case.seed))))
+        runs.append((p, ga_designs(fs, p, sizing_cases.ga_options(p, case.seed))[0]))
     best, share, n = _kernel_share(fs, runs, repeats)
     per, kern = best / n, share / n
     budget = TRADES_TARGET_S * TRADES_CORES / n_study

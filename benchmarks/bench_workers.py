@@ -59,14 +59,10 @@ def _size_msl(workers: int):
     t = time.perf_counter()
     r = fs.size_case(p, op.GAOptions(progress=False, workers=workers, **p.ga))
     w = time.perf_counter() - t
-    # serial: the GA's seconds outside its evaluations (pymoo's generation step, the
-    # wrapper), which two workers cannot share
-    _SERIAL_PART.append((r.optimum.wall_time - r.optimum.evaluation_time, r.optimum.wall_time)
-                        if workers == 1 else None)
-    return w, float(r.ledger.payload)
-
-
-_SERIAL_PART: list = []
+    # the GA's seconds outside its evaluations (pymoo's generation step, the wrapper), which
+    # two workers cannot share, and its whole wall
+    outside = (r.optimum.wall_time - r.optimum.evaluation_time, r.optimum.wall_time)
+    return w, float(r.ledger.payload), outside
 
 
 def _study(n: int, population: int, generations: int):
@@ -149,6 +145,12 @@ def _side_by_side(rounds: int) -> list[float]:
             p.wait(timeout=60)
 
 
+def _ceiling(rounds: list[float]) -> str:
+    """A ceiling's measure: its median and range over the rounds of :func:`_side_by_side`."""
+    return (f"{len(rounds)} rounds: {statistics.median(rounds):.2f} x one core's throughput, "
+            f"rounds {min(rounds):.2f}-{max(rounds):.2f}")
+
+
 def _line(name, walls, base):
     b, m = min(walls), statistics.median(walls)
     return (f"{name:<24s} {b:8.2f} {m:8.2f} {base / b:9.2f} {base / b / 2:11.2f}"
@@ -198,19 +200,20 @@ def main(argv=None) -> int:
     print(f"start-up, wall: loky pool of 2 started and warmed {t_pool:.2f} s")
 
     walls = {"serial": [], "loky pool, 2 workers": []}
+    parts = []  # the serial GA's (seconds outside its evaluations, wall)
     same = True
     for _ in range(a.repeats):
-        w1, p1 = _size_msl(1)
-        w2, p2 = _size_msl(2)
+        w1, p1, outside = _size_msl(1)
+        w2, p2, _ = _size_msl(2)
         walls["serial"].append(w1)
         walls["loky pool, 2 workers"].append(w2)
+        parts.append(outside)
         same &= p1 == p2
     print(f"\nsize msl (GA 24 x 15), {a.repeats} runs each in turn; same optimum on both: {same}")
     print(f"{'executor':<24s} {'best s':>8s} {'median':>8s} {'speed-up':>9s} {'efficiency':>11s}")
     base = min(walls["serial"])
     for name, ws in walls.items():
         print(_line(name, ws, base))
-    parts = [x for x in _SERIAL_PART[1:] if x is not None]  # the first warmed this process
     out_s = statistics.median(o for o, _ in parts)
     frac = statistics.median(o / w for o, w in parts)
     print(f"the serial GA outside its evaluations (pymoo's generation step, the wrapper): "
@@ -222,9 +225,8 @@ def main(argv=None) -> int:
     ceil = _side_by_side(4 * a.repeats)
     speedup = base / min(walls["loky pool, 2 workers"])
     print(f"two serial GAs side by side (fresh processes, alone and pair in turn, "
-          f"{len(ceil)} rounds): two cores give {statistics.median(ceil):.2f} x one core's "
-          f"throughput on this work (rounds {min(ceil):.2f}-{max(ceil):.2f}), the ceiling of "
-          f"any two-worker speed-up here; the pool's {speedup:.2f} x is "
+          f"{_ceiling(ceil)}): what two cores give this work, the ceiling of any two-worker "
+          f"speed-up here; the pool's {speedup:.2f} x is "
           f"{speedup / statistics.median(ceil):.2f} of it")
 
     # the cluster started only now: its scheduler's thread in this process would otherwise
@@ -266,13 +268,11 @@ def main(argv=None) -> int:
               f"{busy / (w - st) / (1 if name == 'serial' else 2):10.2f}")
     # the host's ceiling again, now: it moves with the host's state over a run of minutes
     ceil2 = _side_by_side(4 * a.repeats)
-    fractions = ", ".join(
-        f"{name.split(',')[0]} {base / min(x[0] - x[1] for x in runs_):.2f} x is "
-        f"{base / min(x[0] - x[1] for x in runs_) / statistics.median(ceil2):.2f} of it"
-        for name, runs_ in res.items() if name != "serial")
-    print(f"the host's two-core ceiling measured again after the study (as above, "
-          f"{len(ceil2)} rounds): {statistics.median(ceil2):.2f} x (rounds "
-          f"{min(ceil2):.2f}-{max(ceil2):.2f}); {fractions}")
+    ups = {name.split(",")[0]: base / min(x[0] - x[1] for x in runs_)
+           for name, runs_ in res.items() if name != "serial"}
+    print(f"the host's two-core ceiling measured again after the study ({_ceiling(ceil2)}); "
+          + ", ".join(f"{n} {u:.2f} x is {u / statistics.median(ceil2):.2f} of it"
+                      for n, u in ups.items()))
     print("the whole first run, start-up included (the serial process's imports and vehicle; "
           "the pool's or cluster's start above and the study's warm-up): later runs find the "
           "workers warm")

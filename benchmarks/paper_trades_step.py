@@ -87,26 +87,15 @@ def _fly_stored(problems: dict, rows, dt: float) -> list[tuple]:
 
 def _ga(problems: dict, cases, dt: float, designs: list | None = None) -> dict:
     """One GA run per case at ``dt``: ``{case_id: (payload kg, feasible, entry mass kg)}``;
-    the designs each GA evaluates appended to ``designs`` as ``(problem, [x, ...])``."""
+    the designs each GA evaluates appended to ``designs`` as ``(case_id, [x, ...])``."""
     from aeroshell.sizing import flight_sizing as fs
     from aeroshell.studies import sizing_cases
+    from bench_evaluation import ga_designs  # benchmarks/, on the path
 
     got = {}
-    orig = fs.evaluate_design
     for case in cases:
         p = problems[dt][case.case_id]
-        xs: list = []
-
-        def spy(x, problem, keep=False, xs=xs, **kw):
-            if not keep:  # the GA's designs, not the optimum flown again with its history
-                xs.append(x)
-            return orig(x, problem, keep, **kw)
-
-        fs.evaluate_design = spy
-        try:
-            r = fs.size_case(p, sizing_cases.ga_options(p, case.seed), frame=False)
-        finally:
-            fs.evaluate_design = orig
+        xs, r = ga_designs(fs, p, sizing_cases.ga_options(p, case.seed))
         if designs is not None:
             designs.append((case.case_id, xs))
         feas = r.optimum.feasible and r.ledger.payload > 0
