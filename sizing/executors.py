@@ -301,13 +301,15 @@ _WARMED: dict = {}
 
 
 class Shared:
-    """A callable sent to the workers once per worker, not once per task.
+    """A callable unpickled once per worker, not once per task.
 
     ``Shared(fn)`` pickles ``fn`` once, in this process, and travels as a token and those
     bytes; a worker unpickles the bytes the first time it meets the token and keeps the
     result (its last :data:`SHARED_KEEP` ones), so later tasks of the same search skip the
-    unpickling. For a GA's generations: the objective (a sizing problem of 0.3 MB) was pickled
-    and unpickled for every chunk of every generation. Calling it calls ``fn``.
+    unpickling. The bytes still go with every task, so they are kept small: a sizing problem
+    pickles to 27 kB for ``msl`` (its atmosphere as its columns, not the kernel's grid:
+    :meth:`aeroshell.trajectory.atmosphere.Atmosphere.__reduce__`; 281 kB before, which cost
+    a GA on two workers 1-3 ms a generation through the pipes). Calling it calls ``fn``.
     """
 
     def __init__(self, fn: Callable) -> None:

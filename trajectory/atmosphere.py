@@ -101,6 +101,14 @@ class Atmosphere:
         else:  # with_density: the pressure and temperature columns are the parent's
             object.__setattr__(self, "_arrays", _kernel_arrays(self, self._arrays.parent))
 
+    def __reduce__(self):
+        """Pickled as its columns: the kernel's 25 m grid (:attr:`kernel_arrays`, ~250 kB of
+        the ~280 kB a sizing problem pickled to, sent with every chunk of a GA generation to
+        the workers) is rebuilt on unpickling, bit for bit: the same columns through the same
+        interpolation."""
+        return (type(self), (self.name, self.altitude, self.density, self.pressure,
+                             self.temperature, self.gamma, self.molar_mass))
+
     def with_density(self, density, name: str | None = None) -> Atmosphere:
         """The same table with another density column (kg/m^3, on the same altitudes): the
         kernel's pressure and temperature columns are reused, only ln rho is interpolated

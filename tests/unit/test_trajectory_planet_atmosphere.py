@@ -164,3 +164,25 @@ def test_pchip_is_scipys_to_the_bit():
         v, d = atmosphere.pchip(x, y, xi)
         f = PchipInterpolator(x, y)
         assert np.array_equal(v, f(xi)) and np.array_equal(d, f(xi, 1))
+
+
+def test_an_atmosphere_pickles_as_its_columns_and_rebuilds_its_grid_to_the_bit():
+    """A worker receives the columns, not the kernel's 25 m grid, and rebuilds the same grid:
+    a flight there is the flight here (the table, a reused-column copy, a shifted and an
+    exponential one)."""
+    import pickle
+
+    base = atmosphere.pathfinder("areoid")
+    for atm in (base, base.with_density(base.density * 1.1, "denser"),
+                base.shifted(250.0), atmosphere.exponential()):
+        data = pickle.dumps(atm)
+        grid = atm.kernel_arrays[0]
+        assert len(data) < grid.nbytes / 4  # the grid does not travel
+        back = pickle.loads(data)
+        assert back.name == atm.name and (back.gamma, back.molar_mass) == (atm.gamma,
+                                                                             atm.molar_mass)
+        for got, want in zip(back.kernel_arrays, atm.kernel_arrays, strict=True):
+            assert got.dtype == want.dtype and got.shape == want.shape
+            assert np.array_equal(got.view(np.int64), want.view(np.int64))
+        for col in ("altitude", "density", "pressure", "temperature"):
+            assert np.array_equal(getattr(back, col), getattr(atm, col))
