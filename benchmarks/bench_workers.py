@@ -65,6 +65,24 @@ def _size_msl(workers: int):
     return w, float(r.ledger.payload), outside
 
 
+def _chunk_bytes() -> str:
+    """What each chunk of a generation carries to a worker: the objective as
+    :class:`aeroshell.sizing.executors.Shared` pickles it (``msl``'s sizing problem), and the
+    atmosphere's kernel grid, which it leaves out (the columns rebuild it on unpickling)."""
+    import functools
+    import pickle
+
+    from aeroshell.sizing import executors as ex
+    from aeroshell.sizing import flight_sizing as fs
+
+    p = fs.load("msl")
+    sent = pickle.dumps(ex.Shared(functools.partial(fs.evaluate_design, problem=p)))
+    grid = sum(a.nbytes for a in p.flight.atmosphere.kernel_arrays)
+    return (f"each chunk carries the objective as {len(sent) / 1e3:.0f} kB (msl's sizing "
+            f"problem pickled), without its atmosphere's {grid / 1e3:.0f} kB kernel grid, "
+            f"which the columns rebuild in the worker")
+
+
 def _study(n: int, population: int, generations: int):
     from aeroshell.studies import study as st
 
@@ -220,6 +238,7 @@ def main(argv=None) -> int:
           f"{out_s * 1e3:.0f} ms, {frac:.0%} of it (median of {len(parts)}): two workers with "
           f"free communication reach 1 / ({frac:.2f} + {1 - frac:.2f} / 2) = "
           f"{1 / (frac + (1 - frac) / 2):.2f} x at most")
+    print(_chunk_bytes())
     # the ceiling: two serial GAs side by side in fresh processes against one alone (the same
     # work, no executor, no generation step shared): what two cores give here at best
     ceil = _side_by_side(4 * a.repeats)
