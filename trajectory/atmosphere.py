@@ -24,7 +24,7 @@ free path ``lambda = M / (N_A sqrt(2) pi d^2 rho)`` for the Knudsen number, with
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from importlib import resources
 from pathlib import Path
 
@@ -106,8 +106,9 @@ class Atmosphere:
         the ~280 kB a sizing problem pickled to, sent with every chunk of a GA generation to
         the workers) is rebuilt on unpickling, bit for bit: the same columns through the same
         interpolation."""
-        return (type(self), (self.name, self.altitude, self.density, self.pressure,
-                             self.temperature, self.gamma, self.molar_mass))
+        # every field but the derived grid, in the constructor's order (``_arrays`` is last)
+        return (type(self), tuple(getattr(self, f.name) for f in fields(self)
+                                  if f.name != "_arrays"))
 
     def with_density(self, density, name: str | None = None) -> Atmosphere:
         """The same table with another density column (kg/m^3, on the same altitudes): the
