@@ -75,3 +75,23 @@ def _pin_arithmetic() -> None:
 
 
 _pin_arithmetic()
+
+
+#: Why numba's BLAS probe could not be served (a bad ``AEROSHELL_NUMBA_BLAS``), or None; the
+#: command line reports it as its one-line error.
+NUMBA_BLAS_ERROR: str | None = None
+
+
+def _serve_blas_probe() -> None:
+    """numba's start without importing ``scipy.linalg`` (:mod:`aeroshell.checks.numba_blas`:
+    0.1-0.2 s of every command that runs a kernel)."""
+    global NUMBA_BLAS_ERROR
+    from aeroshell.checks import numba_blas
+
+    try:
+        numba_blas.install()
+    except ValueError as exc:
+        NUMBA_BLAS_ERROR = str(exc)
+
+
+_serve_blas_probe()

@@ -162,8 +162,9 @@ def _main(argv: list[str] | None) -> int:
     try:
         import aeroshell
 
-        if aeroshell.ARITHMETIC_ERROR:
-            raise ValueError(aeroshell.ARITHMETIC_ERROR)
+        for error in (aeroshell.ARITHMETIC_ERROR, aeroshell.NUMBA_BLAS_ERROR):
+            if error:
+                raise ValueError(error)
         words = sys.argv[1:] if argv is None else argv
         parser = build_parser(words[0] if words else None)  # the command's parser only
         args = parser.parse_args(argv)

@@ -6,15 +6,18 @@ command of every aeroshell under test, each as a fresh process (output to /dev/n
 times it by the wall clock of this process; after ``--rounds`` rounds it prints, per
 command, the best and the median wall time with the spread (max - min), the ratio of the
 best to the best ``import numpy`` (the floor every command pays) and the target of issue 20.
-A third baseline, ``numba + one cached kernel`` (:mod:`_numba_floor`), is the floor of
-every command that runs a kernel: numba's import and its CPU target's initialisation, which a
-kernel loaded from the cache pays too (it imports ``scipy.linalg`` for numba's BLAS check);
-it ends with ``os._exit`` as the console does (the interpreter's teardown of numba is another
-0.3-0.5 s). The ``/floor`` column is each line's best over this floor's best.
+A third baseline, ``numba + one cached kernel`` (:mod:`_numba_floor`), is numba's own
+start: its import and its CPU target's initialisation, which a kernel loaded from the cache
+pays too, and in which numba's BLAS check imports ``scipy.linalg``; it ends with
+``os._exit`` as the console does (the interpreter's teardown of numba is another 0.3-0.5 s).
+The fourth, ``the same after import aeroshell``, is the floor of every command that runs a
+kernel: the same kernel after the start of the last ``--exe``'s aeroshell
+(:mod:`aeroshell.checks.numba_blas` serves numba's BLAS check without ``scipy.linalg``; the
+arithmetic pinned). The ``/floor`` column is each line's best over this floor's best.
 Interleaving the rounds makes a load change on a shared machine hit every line alike. One
 untimed warm-up round first (the numba cache is loaded, not compiled, in the timed rounds:
 run once before if the cache is cold). Then, per command, which of trimesh, pandas and
-scipy.spatial the command imported (one run through ``aeroshell.cli.main``).
+scipy.spatial and scipy.linalg the command imported (one run through ``aeroshell.cli.main``).
 
 ``--exe LABEL=COMMAND`` (repeatable) names the aeroshells to time: a console script
 (``before=/path/venv/bin/aeroshell``) or ``python -m aeroshell.cli`` with the interpreter
@@ -50,7 +53,10 @@ COMMANDS = (
     ("--help", 0.5),
 )
 
-HEAVY = ("trimesh", "pandas", "scipy.spatial")
+#: The floor of the ``/floor`` column.
+FLOOR = "the same after import aeroshell"
+
+HEAVY = ("trimesh", "pandas", "scipy.spatial", "scipy.linalg")
 
 _IMPORTS = r"""
 import contextlib, io, json, sys
@@ -112,9 +118,11 @@ def main(argv=None) -> int:
     bare = {"PATH": os.environ.get("PATH", "")}
     floor = (f"import sys; sys.path.insert(0, {str(Path(__file__).resolve().parent)!r}); "
              "import _numba_floor, os; _numba_floor.one(1.0); os._exit(0)")
+    last = list(exes.values())[-1]  # the floor after the last aeroshell's start
     lines = {"python -c pass": ([sys.executable, "-c", "pass"], bare),
              "python -c 'import numpy'": ([sys.executable, "-c", "import numpy"], bare),
-             "numba + one cached kernel": ([sys.executable, "-c", floor], dict(os.environ))}
+             "numba + one cached kernel": ([sys.executable, "-c", floor], dict(os.environ)),
+             FLOOR: ([_python_of(last), "-c", "import aeroshell; " + floor], _env(last))}
     for label, prefix in exes.items():
         for cmd, _ in COMMANDS:
             lines[f"{label}: aeroshell {cmd}"] = ([*prefix, *cmd.split()], _env(prefix))
@@ -125,7 +133,7 @@ def main(argv=None) -> int:
         for k, (argv_, env) in lines.items():
             times[k].append(_wall(argv_, env))
     numpy_best = min(times["python -c 'import numpy'"])
-    floor_best = min(times["numba + one cached kernel"])
+    floor_best = min(times[FLOOR])
     targets = {f"{label}: aeroshell {cmd}": t for label in exes for cmd, t in COMMANDS}
     print(f"\nwall time of a fresh process, {a.rounds} rounds, interleaved "
           f"(load average after: {', '.join(f'{x:.1f}' for x in os.getloadavg())})")

@@ -137,8 +137,9 @@ def test_flying_and_sizing_import_no_mesh_library(argv):
     assert "aeroshell.trajectory.eom" in loaded  # it did fly
 
 
-#: What a command that only prints must not import (``aeroshell COMMAND`` without ``-o``).
-PRINT_ONLY = ("trimesh", "pandas", "pyarrow", "scipy.spatial")
+#: What a command that only prints must not import (``aeroshell COMMAND`` without ``-o``;
+#: scipy.linalg: numba starts without it, aeroshell.checks.numba_blas).
+PRINT_ONLY = ("trimesh", "pandas", "pyarrow", "scipy.spatial", "scipy.linalg")
 
 
 @pytest.mark.parametrize("argv", [
