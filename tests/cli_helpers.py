@@ -3,7 +3,14 @@ README's promise (one line ``aeroshell: error: ...``, exit status 2, no tracebac
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 from aeroshell import cli
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def run(capsys, *argv):
@@ -22,6 +29,18 @@ def one_line_error(rc, err, *words):
     for w in words:
         assert w in lines[0], (w, lines[0])
     return lines[0]
+
+
+def switch_error(variable: str, value: str) -> str:
+    """The one-line error of ``aeroshell fly --help`` in a fresh interpreter whose start-up
+    switch ``variable`` (an environment variable aeroshell reads as it is imported) is
+    ``value``: held to the promise (:func:`one_line_error`, naming ``variable``) with nothing
+    on stdout; returns the line."""
+    env = {**os.environ, variable: value, "PYTHONPATH": str(ROOT)}
+    r = subprocess.run([sys.executable, "-m", "aeroshell.cli", "fly", "--help"],
+                       capture_output=True, text=True, env=env, cwd=ROOT, timeout=120)
+    assert r.stdout == ""
+    return one_line_error(r.returncode, r.stderr, variable)
 
 
 def packaging_study(name: str, scales=(1.0, 0.8), max_edge: float = 1.5) -> str:

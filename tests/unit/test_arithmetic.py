@@ -13,6 +13,8 @@ from pathlib import Path
 import pytest
 from aeroshell.checks import arithmetic
 
+from tests.cli_helpers import switch_error
+
 ROOT = Path(__file__).resolve().parents[2]
 PINNED = arithmetic.VARIABLES
 ON_V3 = (os.uname().machine.lower() in ("x86_64", "amd64") and arithmetic.host_runs_v3()
@@ -66,13 +68,8 @@ def test_a_bad_switch_names_the_variable_and_its_values():
 
 
 def test_a_bad_switch_is_the_command_lines_one_line_error():
-    e = {**os.environ, arithmetic.SWITCH: "fast", "PYTHONPATH": str(ROOT)}
-    r = subprocess.run([sys.executable, "-m", "aeroshell.cli", "fly", "--help"],
-                       capture_output=True, text=True, env=e, cwd=ROOT, timeout=120)
-    assert r.returncode == 2
-    assert r.stderr.strip().splitlines() == [
-        "aeroshell: error: AEROSHELL_ARITHMETIC='fast': must be 'portable' or 'host'"]
-    assert r.stdout == ""
+    assert switch_error(arithmetic.SWITCH, "fast") == (
+        "aeroshell: error: AEROSHELL_ARITHMETIC='fast': must be 'portable' or 'host'")
 
 
 def test_cpuinfo_flags_decide_v3(tmp_path):

@@ -13,6 +13,8 @@ from pathlib import Path
 import pytest
 from aeroshell.checks import numba_blas
 
+from tests.cli_helpers import switch_error
+
 ROOT = Path(__file__).resolve().parents[2]
 
 #: After ``import aeroshell`` (and ``BEFORE``): a numba kernel that calls BLAS (``np.dot``:
@@ -89,10 +91,5 @@ def test_a_bad_switch_is_refused_and_is_the_command_lines_one_line_error():
     with pytest.raises(ValueError, match="AEROSHELL_NUMBA_BLAS='eager': must be 'direct' or "
                                          "'scipy'"):
         numba_blas.install({numba_blas.SWITCH: "eager"})
-    e = {**os.environ, numba_blas.SWITCH: "eager", "PYTHONPATH": str(ROOT)}
-    r = subprocess.run([sys.executable, "-m", "aeroshell.cli", "fly", "--help"],
-                       capture_output=True, text=True, env=e, cwd=ROOT, timeout=120)
-    assert r.returncode == 2
-    assert r.stderr.strip().splitlines() == [
-        "aeroshell: error: AEROSHELL_NUMBA_BLAS='eager': must be 'direct' or 'scipy'"]
-    assert r.stdout == ""
+    assert switch_error(numba_blas.SWITCH, "eager") == (
+        "aeroshell: error: AEROSHELL_NUMBA_BLAS='eager': must be 'direct' or 'scipy'")
