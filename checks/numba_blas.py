@@ -16,7 +16,7 @@ scipy ships) and loads the extension module ``scipy/linalg/cython_blas`` itself,
 as ``scipy.linalg.cython_blas``: numba's probe finds it, and a kernel that uses BLAS
 (``np.dot``) gets its function pointers from it as before. When ``scipy.linalg`` is imported
 later, the finder has its loader set the package's ``cython_blas`` attribute to that module
-(what a plain import would have done), and then leaves ``sys.meta_path``.
+(what a plain import would have done), and is done.
 
 Nothing changes where ``scipy.linalg`` is already imported, where numba has already started,
 where the extension is not a file in ``scipy/linalg``, or where loading it fails (numba's own
@@ -94,16 +94,22 @@ class _PackageLoader:
 
 
 class Finder:
-    """The meta-path finder of the module docstring (it finds nothing itself)."""
+    """The meta-path finder of the module docstring (it finds nothing itself). Done, it
+    stays on ``sys.meta_path`` inactive: taking itself off while the import system iterates
+    that list would make the iteration skip the finder after it."""
+
+    def __init__(self):
+        self.active = True
 
     def find_spec(self, fullname, path=None, target=None):
+        if not self.active:
+            return None
         if fullname == TRIGGER:
-            if not load_cython_blas():
-                uninstall()
+            self.active = load_cython_blas()  # else nothing to do: numba's own import runs
             return None
         if fullname == PACKAGE:
-            uninstall()
-            if MODULE not in sys.modules:
+            self.active = False
+            if MODULE not in sys.modules or fullname in sys.modules:  # (a reload: its own spec)
                 return None
             spec = importlib.util.find_spec(fullname)
             if spec is not None and spec.loader is not None:
@@ -113,8 +119,8 @@ class Finder:
 
 
 def installed() -> bool:
-    """Whether the finder is on ``sys.meta_path``."""
-    return any(isinstance(f, Finder) for f in sys.meta_path)
+    """Whether an active finder is on ``sys.meta_path``."""
+    return any(isinstance(f, Finder) and f.active for f in sys.meta_path)
 
 
 def install(environ=None) -> bool:
@@ -131,8 +137,3 @@ def install(environ=None) -> bool:
     if not installed():
         sys.meta_path.insert(0, Finder())
     return True
-
-
-def uninstall() -> None:
-    """Take the finder off ``sys.meta_path``."""
-    sys.meta_path[:] = [f for f in sys.meta_path if not isinstance(f, Finder)]

@@ -81,6 +81,24 @@ def test_loading_refuses_where_scipy_linalg_or_its_blas_is_already_there():
     assert sys.modules == before
 
 
+def test_the_finder_leaves_sys_meta_path_alone_while_an_import_runs():
+    """Done, the finder turns inactive in place: taking itself off the list the import system
+    is iterating would make it skip the next finder."""
+    import scipy.linalg.cython_blas  # noqa: F401  (loading refuses: nothing to do)
+
+    for name in (numba_blas.TRIGGER, numba_blas.PACKAGE):
+        finder = numba_blas.Finder()
+        sys.meta_path.insert(0, finder)  # where install puts it
+        try:
+            before = list(sys.meta_path)
+            finder.find_spec(name)
+            assert sys.meta_path == before and not finder.active, name
+            assert finder.find_spec(name) is None  # inactive: finds nothing
+        finally:
+            sys.meta_path.remove(finder)
+    assert type(scipy.linalg.__spec__.loader).__name__ == "SourceFileLoader"  # not wrapped
+
+
 def test_the_extension_is_a_file_in_scipy_linalg():
     path = numba_blas.extension_path()
     assert path is not None and Path(path).parent.name == "linalg"
