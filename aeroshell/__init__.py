@@ -84,7 +84,7 @@ NUMBA_BLAS_ERROR: str | None = None
 
 def _serve_blas_probe() -> None:
     """numba's start without importing ``scipy.linalg`` (:mod:`aeroshell.checks.numba_blas`:
-    0.05-0.13 s of a command that runs a kernel, here)."""
+    0.05-0.18 s of a command that runs a kernel, here)."""
     global NUMBA_BLAS_ERROR
     from aeroshell.checks import numba_blas
 

@@ -5,7 +5,7 @@ Why. When numba initialises its CPU target (the first kernel a process compiles 
 its cache), ``numba.np.arraymath`` checks that BLAS is there by importing
 ``scipy.linalg.cython_blas``. Importing that submodule imports the ``scipy.linalg`` package
 first, and with it much of scipy (``scipy._lib._util``, the array-API layer, numpy's f2py, the
-decompositions): 0.17-0.20 s of a cached kernel's start here, 0.05-0.13 s of a command's,
+decompositions): 0.17-0.20 s of a cached kernel's start here, 0.05-0.18 s of a command's,
 for a package that ``aeroshell aero``, ``fly`` and ``size`` never use
 (``benchmarks/bench_commands.py`` times a cached kernel's start both ways).
 
