@@ -57,41 +57,30 @@ def _map_source_floors() -> None:
 
 _map_source_floors()
 
-#: Why the portable arithmetic could not be set (a bad ``AEROSHELL_ARITHMETIC``), or None; the
-#: command line reports it as its one-line error.
-ARITHMETIC_ERROR: str | None = None
 
-
-def _pin_arithmetic() -> None:
-    """numba's target and numpy's loops pinned to x86-64-v3 before either is imported
-    (:mod:`aeroshell.checks.arithmetic`: the same optima on every x86-64 machine)."""
-    global ARITHMETIC_ERROR
-    from aeroshell.checks import arithmetic
-
+def _setting_error(step) -> str | None:
+    """Run one start-up step; the message of its ValueError (a bad switch), else None."""
     try:
-        arithmetic.pin()
+        step()
     except ValueError as exc:
-        ARITHMETIC_ERROR = str(exc)
+        return str(exc)
+    return None
 
 
-_pin_arithmetic()
+def _start() -> tuple[str | None, str | None]:
+    """The two start-up steps, before anything of the project imports numpy or numba:
+
+    - numba's target and numpy's loops pinned to x86-64-v3 (:mod:`aeroshell.checks.arithmetic`:
+      the same optima on every x86-64 machine);
+    - numba's start without importing ``scipy.linalg`` (:mod:`aeroshell.checks.numba_blas`:
+      0.05-0.18 s of a command that runs a kernel, here).
+    """
+    from aeroshell.checks import arithmetic, numba_blas
+
+    return _setting_error(arithmetic.pin), _setting_error(numba_blas.install)
 
 
-#: Why numba's BLAS probe could not be served (a bad ``AEROSHELL_NUMBA_BLAS``), or None; the
-#: command line reports it as its one-line error.
-NUMBA_BLAS_ERROR: str | None = None
-
-
-def _serve_blas_probe() -> None:
-    """numba's start without importing ``scipy.linalg`` (:mod:`aeroshell.checks.numba_blas`:
-    0.05-0.18 s of a command that runs a kernel, here)."""
-    global NUMBA_BLAS_ERROR
-    from aeroshell.checks import numba_blas
-
-    try:
-        numba_blas.install()
-    except ValueError as exc:
-        NUMBA_BLAS_ERROR = str(exc)
-
-
-_serve_blas_probe()
+#: Why the portable arithmetic could not be set (a bad ``AEROSHELL_ARITHMETIC``), and why
+#: numba's BLAS check could not be served (a bad ``AEROSHELL_NUMBA_BLAS``), or None each; the
+#: command line reports them as its one-line error.
+ARITHMETIC_ERROR, NUMBA_BLAS_ERROR = _start()
