@@ -80,7 +80,7 @@ def _free_molecular() -> None:
 
 
 def _crew() -> None:
-    """The crew limit's time-above-level kernel (``size human``)."""
+    """The crew limit's levels and time-above kernels (``size human``)."""
     import numpy as np
 
     from aeroshell.sizing import constraints
@@ -94,9 +94,9 @@ GROUPS: dict[str, Callable[[], None]] = {"flight": _flight, "guided": _guided,
                                          "crew": _crew}
 #: Groups that must run after another in the same process (they call its kernel).
 _AFTER = {"guided": "flight"}
-#: Rough compile seconds of each group from an empty cache (AMD EPYC Zen 3), to deal the
-#: groups over the processes.
-_COST = {"flight": 14.0, "guided": 4.0, "surface": 5.0, "free-molecular": 3.0, "crew": 1.5}
+#: Rough compile seconds of each group from an empty cache (AMD EPYC Zen 3; the crew group's
+#: kernels since the twelfth pass: 3.1-4.3 s on Zen 5), to deal the groups over the processes.
+_COST = {"flight": 14.0, "guided": 4.0, "surface": 5.0, "free-molecular": 3.0, "crew": 4.0}
 
 
 def flight_kernel_cached() -> bool:

@@ -20,8 +20,8 @@ threads, with their final states compared bit for bit (the population as a batch
 same over one GA run of every
 ``--trade-every``-th case of ``paper-trades`` (9 of its 81), and what it gives the whole study
 (87 480 evaluations) on two cores: its wall at perfect efficiency, the kernel calls' alone,
-and what the 60 s target leaves the Python; the crew limit's kernel on those designs'
-histories against its branchy form (the baseline) and the cells' divisions alone (the floor).
+and what the 60 s target leaves the Python; the crew limit's time above its levels on those
+designs' histories against the form before (the baseline) and numpy's row sums alone.
 Then the wall
 time of a fresh ``python -c "import ..."`` of ``trajectory.flight_case`` and
 ``sizing.flight_sizing`` (best and median of ``--imports`` runs), and whether that import
@@ -323,92 +323,99 @@ def _trade_designs(fs, every: int, repeats: int) -> None:
 
 
 def _crew_reference_kernels():
-    """The crew limit's time-above cells written with branches (the shipped kernel's form
-    before it went branch-free: the baseline) and the cells' divisions alone (one division,
-    one multiply and the store per cell: the floor of any form that divides every cell)."""
+    """The crew limit's time above each level as it was computed before the twelfth pass (the
+    baseline): every (levels x segments) cell filled branch-free, a division a cell (the
+    eighth pass's kernel, vector code), and numpy's row sums of that array."""
     import numpy as np
     from numba import njit
 
-    @njit(cache=False)
-    def branchy(t, g, levels):
+    @njit(cache=False, error_model="numpy")
+    def rows(t, g, levels):
         out = np.empty((levels.size, t.size - 1))
         for k in range(levels.size):
             lv = levels[k]
-            a = g[0] - lv
             for i in range(t.size - 1):
+                a = g[i] - lv
                 b = g[i + 1] - lv
                 dt = t[i + 1] - t[i]
-                if a > 0.0:
-                    out[k, i] = dt if b > 0.0 else a / (a - b) * dt
-                elif b > 0.0:
-                    out[k, i] = b / (b - a) * dt
-                else:
-                    out[k, i] = 0.0 * dt
-                a = b
+                part = (a if a > 0.0 else -b) / (a - b) * dt
+                above = dt if b > 0.0 else part
+                below = part if b > 0.0 else 0.0 * dt
+                out[k, i] = above if a > 0.0 else below
         return out
 
-    @njit(cache=False, error_model="numpy")
-    def divisions(t, g, levels):
-        out = np.empty((levels.size, t.size - 1))
-        for k in range(levels.size):
-            lv = levels[k]
-            for i in range(t.size - 1):
-                out[k, i] = (g[i] - lv) / (g[i] - g[i + 1]) * (t[i + 1] - t[i])
-        return out
+    def baseline(t, g, levels):
+        return np.sum(rows(t, g, levels), axis=1)
 
-    return branchy, divisions
+    return rows, baseline
 
 
 def _crew_kernel(fs, runs, repeats: int) -> None:
-    """The crew limit's kernel (``sizing._crew_kernel.time_above_rows``) on the histories the
-    trade designs above hand it (the first 40 designs of each run), against the branchy
-    baseline and the divisions' floor (:func:`_crew_reference_kernels`), the three in turn in
-    this process; the shipped kernel's cells must be the baseline's bit for bit."""
+    """The crew limit's time above its levels (``sizing._crew_kernel.time_above_sorted``) on
+    the histories the trade designs above hand it (the first 40 designs of each run), against
+    the form before (the baseline: :func:`_crew_reference_kernels`) and against numpy's row
+    sums alone of the baseline's cells, each timed just after its cells are made (one add a
+    cell: what summing every cell costs, however the cells are made), the three in turn in
+    this process; the shipped totals must be the baseline's bit for bit."""
     import numpy as np
     from aeroshell.sizing import _crew_kernel as ck
 
     calls = []
-    shipped = ck.time_above_rows
+    shipped = ck.time_above_sorted
 
     def spy(t, g, levels):
         calls.append((t.copy(), g.copy(), levels.copy()))
         return shipped(t, g, levels)
 
-    ck.time_above_rows = spy
+    ck.time_above_sorted = spy
     try:
         for p, xs in runs:
             for x in xs[:40]:
                 fs.evaluate_design(x, p, frame=False)
     finally:
-        ck.time_above_rows = shipped
+        ck.time_above_sorted = shipped
     if not calls:
         print("crew limit kernel: no trade design has the crew limit")
         return
-    branchy, divisions = _crew_reference_kernels()
-    same = all(np.array_equal(shipped(*c).view(np.int64), branchy(*c).view(np.int64))
+    rows, baseline = _crew_reference_kernels()
+    same = all(np.array_equal(shipped(*c).view(np.int64), baseline(*c).view(np.int64))
                for c in calls)  # also the compile
-    for c in calls[:1]:
-        divisions(*c)
-    cells = sum(c[2].size * (c[0].size - 1) for c in calls)
-    kinds = {"shipped (branch-free)": shipped, "baseline (branches)": branchy,
-             "divisions alone (floor)": divisions}
-    times = {k: [] for k in kinds}
-    for _ in range(max(3, repeats)):
-        for name, fn in kinds.items():
+    n_cells = sum(c[2].size * (c[0].size - 1) for c in calls)
+
+    def sums_alone() -> float:
+        """numpy's row sums of each call's cells, timed alone, just after they are made."""
+        dt = 0.0
+        for c in calls:
+            cells = rows(*c)
+            t = time.thread_time()
+            np.sum(cells, axis=1)
+            dt += time.thread_time() - t
+        return dt
+
+    def timed(fn):
+        def run() -> float:
             t = time.thread_time()
             for c in calls:
                 fn(*c)
-            times[name].append(time.thread_time() - t)
+            return time.thread_time() - t
+        return run
+
+    kinds = {"shipped (crossings divide)": timed(shipped), "baseline (before)": timed(baseline),
+             "numpy's sums alone": sums_alone}
+    times = {k: [] for k in kinds}
+    for _ in range(max(3, repeats)):
+        for name, fn in kinds.items():
+            times[name].append(fn())
     clock = roof.measure(quick=True)["clock_Hz"]
     best = {k: min(v) for k, v in times.items()}
-    print(f"crew limit kernel, {len(calls)} calls of the trade designs ({cells / len(calls):.0f} "
-          f"cells each, levels x segments; thread CPU, best of {max(3, repeats)}, clock "
-          f"{clock / 1e9:.2f} GHz); the shipped cells the baseline's bit for bit: {same}")
+    print(f"crew limit's time above, {len(calls)} calls of the trade designs "
+          f"({n_cells / len(calls):.0f} cells each, levels x segments; thread CPU, best of "
+          f"{max(3, repeats)}, clock {clock / 1e9:.2f} GHz); the shipped totals the "
+          f"baseline's bit for bit: {same}")
     for name, b in best.items():
-        print(f"  {name:<24s} {b / len(calls) * 1e6:8.1f} us a call  "
-              f"{b * clock / cells:5.2f} cycles a cell  "
-              f"{best['baseline (branches)'] / b:5.2f} x the baseline  "
-              f"{best['divisions alone (floor)'] / b:5.2f} of the floor")
+        print(f"  {name:<28s} {b / len(calls) * 1e6:8.1f} us a call  "
+              f"{b * clock / n_cells:5.2f} cycles a cell  "
+              f"{best['baseline (before)'] / b:5.2f} x the baseline")
 
 
 if __name__ == "__main__":

@@ -147,32 +147,46 @@ def allowed_duration(g_level: np.ndarray, curve) -> np.ndarray:
 
 
 def time_above(t: np.ndarray, g: np.ndarray, levels: np.ndarray) -> np.ndarray:
-    """Total time (s) the history ``g(t)`` spends above each level (linear between samples)."""
-    from aeroshell.sizing._crew_kernel import time_above_rows
+    """Total time (s) the history ``g(t)`` spends above each level (linear between samples):
+    for each level, the sum of its segments' times above it in numpy's order (the array form's
+    ``np.sum``, bit for bit: :mod:`aeroshell.sizing._crew_kernel`)."""
+    from aeroshell.sizing._crew_kernel import time_above_sorted
 
     t = np.ascontiguousarray(t, dtype=float)
     g = np.ascontiguousarray(g, dtype=float)
     lv = np.ascontiguousarray(levels, dtype=float).ravel()
     if len(t) < 2:
         return np.zeros(lv.shape[0])
-    return np.sum(time_above_rows(t, g, lv), axis=1)
+    if lv.size > 1 and not np.all(lv[1:] >= lv[:-1]):  # NaN among them too: sort, then put back
+        order = np.argsort(lv, kind="stable")
+        out = np.empty(lv.size)
+        out[order] = time_above_sorted(t, g, np.ascontiguousarray(lv[order]))
+        return out
+    return time_above_sorted(t, g, lv)
+
+
+#: The crew limit's grid: levels at ``gmax * i / (CREW_GRID_LEVELS - 1)``, i >= 1 (with the
+#: curve's own levels and one just below the peak).
+CREW_GRID_LEVELS = 200
 
 
 def crew_deceleration(t, deceleration_g, curve=None) -> Constraint:
     """The crew limit: largest (time above g) / (allowed time at g) over the history's levels
     (1 is the limit); a peak above the curve's highest g gives ``1 + (peak - top)/top``."""
+    from aeroshell.sizing._crew_kernel import crew_levels, time_above_sorted
+
     curve = load_limit_curve() if curve is None else curve
-    gmax = float(np.nanmax(deceleration_g)) if len(deceleration_g) else 0.0
+    g = np.ascontiguousarray(deceleration_g, dtype=float)
+    gmax = float(np.nanmax(g)) if len(g) else 0.0
     if not math.isfinite(gmax):
         return Constraint("crew_deceleration", math.inf, 1.0, unit="-")
-    # the curve's own levels, a grid, and just below the peak (a plateau's worst level)
-    levels = np.unique(np.concatenate([curve[1], np.linspace(0.0, gmax, 200)[1:],
-                                       [gmax * (1.0 - 1.0e-9)]]))
+    # the curve's own levels, a grid, and just below the peak (a plateau's worst level), below
+    # the peak and at most the curve's top; the time above each
+    levels = crew_levels(np.ascontiguousarray(curve[1], dtype=float), gmax, CREW_GRID_LEVELS)
+    above = time_above_sorted(np.ascontiguousarray(t, dtype=float), g, levels)
     top = float(np.max(curve[1]))
-    levels = levels[(levels < gmax) & (levels <= top)]
     ratio = 0.0
     if levels.size:
-        above = time_above(t, deceleration_g, levels)
         allow = allowed_duration(levels, curve)
         with np.errstate(divide="ignore", invalid="ignore"):
             r = np.where(above > 0, above / allow, 0.0)

@@ -109,6 +109,88 @@ def test_time_above_is_the_array_form_bit_for_bit_and_the_half_sine():
     assert errs[0] / errs[1] > 3.0 and errs[1] / errs[2] > 3.0
 
 
+def test_time_above_is_numpys_sum_on_every_length_and_any_history():
+    """The kernel replays numpy's pairwise sum (blocks of 128 in eight accumulators, halves
+    split at multiples of eight) and skips the cells it knows: on every history length up to
+    300 and a few past the block sizes, and on the histories it cannot take its short cut on
+    (NaN samples, times that go back, repeated times, levels unsorted, repeated or not
+    finite), each level's total is the array form's ``np.sum``, bit for bit."""
+    rng = np.random.default_rng(11)
+    for n in [*range(2, 301), 383, 1000, 1024, 1025, 2049, 4100]:
+        t = np.cumsum(rng.uniform(0.05, 0.4, n))
+        g = 6.0 * np.sin(np.pi * t / t[-1]) ** 2 + rng.uniform(0.0, 0.3, n)
+        lv = np.linspace(0.0, g.max(), 37)
+        assert np.array_equal(cs.time_above(t, g, lv), _time_above_arrays(t, g, lv)), n
+    t = np.cumsum(rng.uniform(0.05, 0.4, 500))
+    g = np.abs(np.cumsum(rng.normal(0.0, 0.4, 500)))
+    lv = np.linspace(0.0, g.max(), 60)
+    odd = {"a NaN sample": (t, np.where(np.arange(500) == 123, np.nan, g), lv),
+           "an infinite sample": (t, np.where(np.arange(500) == 321, np.inf, g), lv),
+           "time going back": (np.where(np.arange(500) == 200, t[198], t), g, lv),
+           "repeated times": (np.repeat(t[:250], 2), np.repeat(g[:250], 2), lv),
+           "levels unsorted and repeated": (t, g, rng.permutation(np.r_[lv, lv[:9]])),
+           "levels not finite": (t, g, np.r_[lv[:30], np.inf, -np.inf, np.nan, lv[30:]])}
+    for name, (tt, gg, ll) in odd.items():
+        with np.errstate(invalid="ignore"):
+            want = _time_above_arrays(tt, gg, ll)
+        got = cs.time_above(tt, gg, ll)
+        assert np.array_equal(got, want, equal_nan=True), name
+
+
+def _crew_array_form(t, g, curve):
+    """The crew limit as numpy's array code computes it (the levels by ``np.unique`` of the
+    curve's, a 200-level grid and one below the peak; the time above each by
+    :func:`_time_above_arrays`): the numbers the kernel must give bit for bit."""
+    gmax = float(np.nanmax(g)) if len(g) else 0.0
+    if not np.isfinite(gmax):
+        return np.inf
+    levels = np.unique(np.concatenate([curve[1], np.linspace(0.0, gmax, 200)[1:],
+                                       [gmax * (1.0 - 1.0e-9)]]))
+    top = float(np.max(curve[1]))
+    levels = levels[(levels < gmax) & (levels <= top)]
+    ratio = 0.0
+    if levels.size:
+        with np.errstate(invalid="ignore"):
+            above = (_time_above_arrays(t, g, levels) if len(t) > 1
+                     else np.zeros(levels.size))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = float(np.max(np.where(above > 0, above / cs.allowed_duration(levels, curve),
+                                          0.0)))
+    return max(ratio, 1.0 + (gmax - top) / top) if gmax > top else ratio
+
+
+def test_crew_limit_is_its_array_form_bit_for_bit():
+    """The crew limit's levels and times above come from one kernel call; its value is the
+    array code's, bit for bit (the optimiser compares it), on flight-like pulses, noisy
+    walks, plateaus, a peak over the curve's top, a peak below its floor, subnormal peaks
+    (one whose grid step underflows: numpy's linspace divides first there), NaN samples and
+    one- to three-sample histories."""
+    from aeroshell.sizing._crew_kernel import crew_levels
+
+    rng = np.random.default_rng(5)
+    curve = cs.load_limit_curve()
+    top = float(np.max(curve[1]))
+    cases = []
+    for n in (1, 2, 3, 9, 140, 600, 1300):
+        t = np.cumsum(rng.uniform(0.1, 0.3, n))
+        for peak in (0.5, 4.0, 0.9 * top, 1.3 * top):
+            cases.append((t, peak * np.sin(np.pi * t / t[-1]) ** 2 + rng.uniform(0, 0.05, n)))
+        cases.append((t, np.abs(np.cumsum(rng.normal(0.0, 0.5, n)))))
+    cases += [_plateau(g, d) for g, d in zip(curve[1], curve[0], strict=True)]
+    tt = np.linspace(0.0, 50.0, 400)
+    cases += [(tt, 1e-310 * np.sin(np.pi * tt / 50.0)),  # a subnormal step
+              (tt, 2e-322 * np.sin(np.pi * tt / 50.0)),  # a step that underflows
+              (tt, np.where(np.arange(400) % 97 == 5, np.nan, 3.0 + np.sin(tt)))]
+    for t, g in cases:
+        assert cs.crew_deceleration(t, g, curve).value == _crew_array_form(t, g, curve)
+        gmax = float(np.nanmax(g))
+        want = np.unique(np.concatenate([curve[1], np.linspace(0.0, gmax, 200)[1:],
+                                         [gmax * (1.0 - 1.0e-9)]]))
+        want = want[(want < gmax) & (want <= top)]
+        got = crew_levels(np.ascontiguousarray(curve[1]), gmax, 200)
+        assert np.array_equal(got.view(np.int64), want.view(np.int64))
+
+
 def test_crew_limit_binding_and_satisfied(tmp_path):
     curve = (np.array([100.0, 1000.0]), np.array([6.0, 4.0]))
     t = np.linspace(0, 400, 4001)
