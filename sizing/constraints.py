@@ -146,6 +146,13 @@ def allowed_duration(g_level: np.ndarray, curve) -> np.ndarray:
     return out
 
 
+def _same_samples(t: np.ndarray, g: np.ndarray) -> None:
+    """The kernels index ``g`` by ``t``'s samples: one-dimensional, of one length."""
+    if t.ndim != 1 or g.shape != t.shape:
+        raise ValueError(f"a history's times and values need one length, got shapes {t.shape} "
+                         f"and {g.shape}")
+
+
 def time_above(t: np.ndarray, g: np.ndarray, levels: np.ndarray) -> np.ndarray:
     """Total time (s) the history ``g(t)`` spends above each level (linear between samples):
     for each level, the sum of its segments' times above it in numpy's order (the array form's
@@ -155,6 +162,7 @@ def time_above(t: np.ndarray, g: np.ndarray, levels: np.ndarray) -> np.ndarray:
     t = np.ascontiguousarray(t, dtype=float)
     g = np.ascontiguousarray(g, dtype=float)
     lv = np.ascontiguousarray(levels, dtype=float).ravel()
+    _same_samples(t, g)
     if len(t) < 2:
         return np.zeros(lv.shape[0])
     if lv.size > 1 and not np.all(lv[1:] >= lv[:-1]):  # NaN among them too: sort, then put back
@@ -182,8 +190,10 @@ def crew_deceleration(t, deceleration_g, curve=None) -> Constraint:
         return Constraint("crew_deceleration", math.inf, 1.0, unit="-")
     # the curve's own levels, a grid, and just below the peak (a plateau's worst level), below
     # the peak and at most the curve's top; the time above each
+    t = np.ascontiguousarray(t, dtype=float)
+    _same_samples(t, g)
     levels = crew_levels(np.ascontiguousarray(curve[1], dtype=float), gmax, CREW_GRID_LEVELS)
-    above = time_above_sorted(np.ascontiguousarray(t, dtype=float), g, levels)
+    above = time_above_sorted(t, g, levels)
     top = float(np.max(curve[1]))
     ratio = 0.0
     if levels.size:

@@ -135,6 +135,12 @@ def test_time_above_is_numpys_sum_on_every_length_and_any_history():
             want = _time_above_arrays(tt, gg, ll)
         got = cs.time_above(tt, gg, ll)
         assert np.array_equal(got, want, equal_nan=True), name
+    # the kernels index the values by the times' samples: other lengths are refused
+    for bad in ((t, g[:-1]), (t[:, None], g[:, None])):
+        with pytest.raises(ValueError, match="one length"):
+            cs.time_above(*bad, lv)
+        with pytest.raises(ValueError, match="one length"):
+            cs.crew_deceleration(*bad, cs.load_limit_curve())
 
 
 def _crew_array_form(t, g, curve):
