@@ -43,13 +43,20 @@ PAIRWISE_BLOCK = 128
 
 
 @njit(cache=True, error_model="numpy")
+def _crossing(a, b, d):
+    """The time above a level of a segment of duration ``d`` whose ends are ``a`` and ``b``
+    above it, one of them above and one not (``-b / (a - b)`` is ``b / (b - a)`` exactly)."""
+    return (a if a > 0.0 else -b) / (a - b) * d
+
+
+@njit(cache=True, error_model="numpy")
 def _cells(i, t, g, levels, row):
     """Segment ``i``'s cells for every level into ``row``, by the array form's formula."""
     d = t[i + 1] - t[i]
     for k in range(levels.size):
         a = g[i] - levels[k]
         b = g[i + 1] - levels[k]
-        part = (a if a > 0.0 else -b) / (a - b) * d
+        part = _crossing(a, b, d)
         above = d if b > 0.0 else part  # a > 0: wholly above, or falling through
         below = part if b > 0.0 else 0.0 * d  # a <= 0: rising through, or wholly below
         row[k] = above if a > 0.0 else below
@@ -138,9 +145,7 @@ def time_above_sorted(t, g, levels):
                 for k in range(p0):
                     acc[j, k] += d
                 for k in range(p0, p1):  # the crossings
-                    a = g[i] - levels[k]
-                    b = g[i + 1] - levels[k]
-                    acc[j, k] += (a if a > 0.0 else -b) / (a - b) * d
+                    acc[j, k] += _crossing(g[i] - levels[k], g[i + 1] - levels[k], d)
             else:
                 _cells(i, t, g, levels, row)
                 if n >= 8 and q < 8:
